@@ -30,12 +30,21 @@ pub const AEB_TTC_HORIZON_S: f64 = 10.0;
 ///   ego occupies x ∈ [rear bumper, front bumper], |y| ≤ w/2 + lateral
 ///   margin. TTC is the first t ≥ 0 at which the x- and y-extents overlap at
 ///   the same time (two 1-D interval intersections, exact for these boxes).
-/// - **Trigger**: TTC ≤ v/(2a) + t_ramp/2 + t_margin, the TTC at which a stop
-///   with a linear ramp to a (then constant a) from speed v just reaches a
-///   standing obstacle: stopping distance v·t_ramp/2 + v²/(2a) (to first
-///   order in t_ramp) divided by v. Latched until the end of the run.
-/// - **Deceleration request** a_req(t) = a·min(1, (t − t_trigger)/t_ramp)
-///   (jerk-limited build-up), distributed over the wheels in proportion to
+/// - **Achievable deceleration** a = min(a_req, μ·g, a_brakes): the request,
+///   the friction bound of the road's (ideally estimated) μ with ideal
+///   load-proportional distribution, and the largest deceleration at which
+///   the per-wheel brake force limit is not exceeded on the front wheels
+///   (m·a·(g·b + a·h)/(2·g·l) ≤ F_max, the root of that quadratic).
+/// - **Trigger at the last moment**: TTC ≤ d_stop(v, a, t_a)/v + t_margin,
+///   d_stop the exact stopping distance of the request's linear ramp (the
+///   achievable a is reached after t_a = t_ramp·a/a_req, then held):
+///   v·t_a − a·t_a²/6 + (v − a·t_a/2)²/(2a) when the car is still moving at
+///   t_a, else (2/3)·v·√(2·v·t_a/a) (it stops within the ramp). For a
+///   standing obstacle TTC·v is the gap, so the trigger is "the gap is the
+///   stopping distance plus v·t_margin" (t_margin covers the brake lag and
+///   the ABS's loss against μ·g). Latched until the end of the run.
+/// - **Deceleration request** a_req(t) = a_req·min(1, (t − t_trigger)/t_ramp)
+///   (jerk-limited build-up; the ABS caps the wheels beyond μ), distributed over the wheels in proportion to
 ///   their quasi-static loads at a_req (ideal electronic brake-force
 ///   distribution: F_axle,f = m·a_req·(g·b + a_req·h)/(g·l), half per
 ///   wheel), each clipped to the vehicle's per-wheel limit.
@@ -82,13 +91,86 @@ impl AebBaseline {
         self.triggered_at_s
     }
 
-    /// TTC threshold v/(2a) + t_ramp/2 + t_margin at speed `speed_mps`, s.
+    /// Largest deceleration the brakes can give with load-proportional
+    /// distribution before a front wheel reaches its force limit, m/s²:
+    /// the positive root of m·h·a² + m·g·b·a − 2·g·l·F_max = 0.
     #[must_use]
-    pub fn braking_time_needed_s(&self, speed_mps: f64) -> f64 {
+    pub fn brake_limited_deceleration_mps2(&self) -> f64 {
+        let v = &self.vehicle;
+        let (m, h, b, l) = (
+            v.mass_kg,
+            v.cog_height_m,
+            v.cog_to_rear_axle_m,
+            v.wheelbase_m(),
+        );
+        let c = 2.0 * GRAVITY_MPS2 * l * v.max_brake_force_per_wheel_n;
+        let lin = m * GRAVITY_MPS2 * b;
+        if h > 0.0 {
+            (libm::sqrt(lin * lin + 4.0 * m * h * c) - lin) / (2.0 * m * h)
+        } else {
+            c / lin
+        }
+    }
+
+    /// Deceleration the AEB can achieve on friction `mu`, m/s²:
+    /// min(a_req, μ·g, [`Self::brake_limited_deceleration_mps2`]) (0 for a
+    /// non-positive or non-finite μ).
+    #[must_use]
+    pub fn achievable_deceleration_mps2(&self, mu: f64) -> f64 {
+        let friction = if mu.is_finite() && mu > 0.0 {
+            mu * GRAVITY_MPS2
+        } else {
+            0.0
+        };
+        self.config
+            .deceleration_mps2
+            .min(friction)
+            .min(self.brake_limited_deceleration_mps2())
+    }
+
+    /// Distance to stand still from `speed_mps` with the request's ramp and
+    /// the achievable deceleration `decel_mps2`, m (see the type docs);
+    /// infinite when nothing can be achieved.
+    #[must_use]
+    pub fn stopping_distance_m(&self, speed_mps: f64, decel_mps2: f64) -> f64 {
         let v = if speed_mps > 0.0 { speed_mps } else { 0.0 };
-        v / (2.0 * self.config.deceleration_mps2)
-            + 0.5 * self.config.ramp_time_s
-            + self.config.ttc_margin_s
+        if v == 0.0 {
+            return 0.0;
+        }
+        if !(decel_mps2 > 0.0) {
+            return f64::INFINITY;
+        }
+        let a = decel_mps2;
+        let t_a = if self.config.deceleration_mps2 > 0.0 {
+            self.config.ramp_time_s * (a / self.config.deceleration_mps2).min(1.0)
+        } else {
+            0.0
+        };
+        let v_a = v - 0.5 * a * t_a;
+        if v_a > 0.0 {
+            v * t_a - a * t_a * t_a / 6.0 + v_a * v_a / (2.0 * a)
+        } else {
+            // Stops during the ramp: v(t) = v − a·t²/(2·t_a).
+            let t_s = libm::sqrt(2.0 * v * t_a / a);
+            2.0 / 3.0 * v * t_s
+        }
+    }
+
+    /// TTC threshold d_stop/v + t_margin at speed `speed_mps` with the
+    /// achievable deceleration `decel_mps2` (see the type docs), s.
+    #[must_use]
+    pub fn braking_time_needed_with_s(&self, speed_mps: f64, decel_mps2: f64) -> f64 {
+        if !(speed_mps > 0.0) {
+            return self.config.ttc_margin_s;
+        }
+        self.stopping_distance_m(speed_mps, decel_mps2) / speed_mps + self.config.ttc_margin_s
+    }
+
+    /// TTC threshold at speed `speed_mps` on friction `mu`, s (the trigger
+    /// fires at TTC ≤ this).
+    #[must_use]
+    pub fn braking_time_needed_s(&self, speed_mps: f64, mu: f64) -> f64 {
+        self.braking_time_needed_with_s(speed_mps, self.achievable_deceleration_mps2(mu))
     }
 
     /// First time to collision over the sensed targets and obstacles, s.
@@ -161,7 +243,8 @@ impl Controller for AebBaseline {
 
     fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest {
         let ttc = self.time_to_collision_s(input);
-        let needed = self.braking_time_needed_s(input.ego.speed_mps);
+        let achievable = self.achievable_deceleration_mps2(input.road.friction_coefficient);
+        let needed = self.braking_time_needed_with_s(input.ego.speed_mps, achievable);
         if self.triggered_at_s.is_none() && ttc.is_some_and(|t| t <= needed) {
             self.triggered_at_s = Some(t_s);
         }
@@ -185,10 +268,12 @@ impl Controller for AebBaseline {
                 [0.0; 4]
             },
             intervening: self.triggered_at_s.is_some(),
+            unavailable_reason: None,
             status: vec![
                 ("aeb.ttc_s".into(), ttc.unwrap_or(f64::NAN)),
                 ("aeb.threshold_s".into(), needed),
                 ("aeb.decel_request_mps2".into(), decel),
+                ("aeb.achievable_decel_mps2".into(), achievable),
                 (
                     "aeb.active".into(),
                     if self.triggered_at_s.is_some() {
@@ -203,6 +288,7 @@ impl Controller for AebBaseline {
 }
 
 #[cfg(test)]
+#[allow(clippy::arithmetic_side_effects)]
 mod tests {
     use super::*;
     use crate::perception::SensedTarget;
@@ -257,6 +343,37 @@ mod tests {
             .unwrap();
         let arrive = (40.0 - 0.3 - v.cog_to_front_bumper_m()) / 20.0;
         assert!((ttc - arrive).abs() < 1e-12, "{ttc} {arrive}");
+    }
+
+    #[test]
+    fn stopping_distance_is_the_integral_of_the_ramped_stop() {
+        let v = Vehicle::passenger_car();
+        let aeb = AebBaseline::new(&v, &Aeb::default());
+        // Brake-limited: a front wheel exactly at its limit.
+        let a_b = aeb.brake_limited_deceleration_mps2();
+        let f = aeb.brake_forces_n(a_b);
+        assert!(
+            (f[0] - v.max_brake_force_per_wheel_n).abs() < 1e-6,
+            "{a_b} {f:?}"
+        );
+        assert!(a_b > 10.0 && a_b < 11.0, "{a_b}");
+        assert!((aeb.achievable_deceleration_mps2(0.5) - 0.5 * GRAVITY_MPS2).abs() < 1e-12);
+        assert_eq!(aeb.achievable_deceleration_mps2(2.0), a_b);
+        assert_eq!(aeb.achievable_deceleration_mps2(f64::NAN), 0.0);
+        // Against a numerical integration of the ramped stop.
+        for (speed, mu) in [(20.0, 1.0), (8.0, 0.3), (30.0, 1.2), (0.5, 1.0)] {
+            let a = aeb.achievable_deceleration_mps2(mu);
+            let t_a = 0.3 * a / 11.0;
+            let (mut x, mut u, mut t, dt) = (0.0, speed, 0.0, 1e-5);
+            while u > 0.0 {
+                let d = a * (t / t_a).min(1.0);
+                x += u * dt - 0.5 * d * dt * dt;
+                u -= d * dt;
+                t += dt;
+            }
+            let d = aeb.stopping_distance_m(speed, a);
+            assert!((d - x).abs() < 1e-3 * (1.0 + x), "{speed} {mu}: {d} vs {x}");
+        }
     }
 
     #[test]

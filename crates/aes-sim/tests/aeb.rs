@@ -127,3 +127,107 @@ d_m = -2.6
     assert!(aeb.triggered_at_s().is_none());
     assert!(!r.summary.collision && r.summary.max_deceleration_mps2 < 0.1);
 }
+
+/// A standing object in the lane on a straight road, at `speed` on friction
+/// `mu`; seen from `seen_gap_m` ahead of the front bumper (None: from the
+/// start, 150 m away, so the AEB's own trigger decides).
+fn standing_object(speed: f64, mu: f64, seen_gap_m: Option<f64>) -> Scenario {
+    let front = aes_core::Vehicle::passenger_car().cog_to_front_bumper_m();
+    let hidden = seen_gap_m.map_or(String::new(), |g| {
+        format!("hidden_until = {{ ego_gap_m = {g} }}\n")
+    });
+    // 150 m from the bumper, or 10 m beyond the point where it is seen.
+    let gap = seen_gap_m.map_or(150.0, |g| g + 10.0);
+    let doc = format!(
+        r#"name = "aeb-family"
+duration_s = {duration}
+[road]
+left_edge_m = 5.25
+right_edge_m = -1.75
+friction_coefficient = {mu}
+[sensor]
+range_m = 200.0
+[ego]
+speed_mps = {speed}
+[[targets]]
+label = "object"
+kind = "object"
+s_m = {s}
+d_m = 0.0
+length_m = 1.0
+width_m = 1.6
+{hidden}"#,
+        duration = gap / speed + 2.0 * speed / (mu * 9.80665) + 3.0,
+        s = gap + front + 0.5,
+    );
+    Scenario::from_toml_str(&doc, "aeb-family.toml").unwrap()
+}
+
+#[test]
+fn aeb_brakes_at_the_last_moment_its_achievable_deceleration_allows() {
+    // Family: speeds x friction. Seen from far, the AEB must stop in front
+    // of the object (physics allows it on every road) and not much earlier
+    // than it must: the gap left is at most what the trigger margin and the
+    // ABS leave (v·t_margin plus 2 m), and it waits beyond the first sight.
+    // Seen just beyond its own stopping distance (1.25 × the ideal ramped stop
+    // at min(11, μ·g)) it still stops; seen at 0.8 × the pure friction bound
+    // v²/(2μg) no brake can stop, and the impact speed is at least the
+    // friction bound's sqrt(v² − 2μg·gap).
+    let g = 9.80665;
+    let mut rows = Vec::new();
+    for speed in [10.0, 20.0, 30.0] {
+        for mu in [0.3, 0.6, 1.0, 1.2] {
+            let sc = standing_object(speed, mu, None);
+            let mut aeb = AebBaseline::new(&sc.ego.vehicle, &sc.aeb);
+            let r = run(&sc, &mut aeb).unwrap();
+            let margin = sc.aeb.ttc_margin_s;
+            assert!(
+                !r.summary.collision,
+                "v {speed} mu {mu}: {:?}",
+                r.summary.first_collision
+            );
+            let left = r.summary.min_target_distance_m;
+            assert!(
+                left < speed * margin + 2.0,
+                "v {speed} mu {mu}: stops {left} m short (too early)"
+            );
+            assert_eq!(r.summary.final_speed_mps, 0.0);
+            // Near the limit: seen from 1.25 x its own stopping distance.
+            let a = aeb.achievable_deceleration_mps2(mu);
+            let d_stop = aeb.stopping_distance_m(speed, a);
+            let sc = standing_object(speed, mu, Some(1.25 * d_stop));
+            let r = run(&sc, &mut AebBaseline::new(&sc.ego.vehicle, &sc.aeb)).unwrap();
+            assert!(
+                !r.summary.collision,
+                "v {speed} mu {mu} seen at {}: {:?}",
+                1.25 * d_stop,
+                r.summary.first_collision
+            );
+            // Beyond physics: seen at 0.8 x v^2/(2 mu g).
+            let bound = speed * speed / (2.0 * mu * g);
+            let seen = 0.8 * bound;
+            let sc = standing_object(speed, mu, Some(seen));
+            let r = run(&sc, &mut AebBaseline::new(&sc.ego.vehicle, &sc.aeb)).unwrap();
+            assert!(r.summary.collision, "v {speed} mu {mu}: beats physics");
+            let impact = r.summary.impact_speed_mps.unwrap();
+            let floor = (speed * speed - 2.0 * mu * g * seen).max(0.0).sqrt();
+            assert!(
+                impact >= floor - 1e-6,
+                "v {speed} mu {mu}: {impact} < {floor}"
+            );
+            rows.push((speed, mu, left, impact, floor));
+        }
+    }
+    eprintln!("{rows:?}");
+}
+
+#[test]
+fn aeb_stops_for_a_pedestrian_60_m_ahead_at_20_mps_on_mu_1() {
+    // The issue's example: the old baseline triggered for 11 m/s² whatever
+    // the friction and could not stop on μ = 1.0.
+    let sc = standing_object(20.0, 1.0, Some(60.0));
+    let mut aeb = AebBaseline::new(&sc.ego.vehicle, &sc.aeb);
+    let r = run(&sc, &mut aeb).unwrap();
+    assert!(!r.summary.collision, "{:?}", r.summary.first_collision);
+    assert!(aeb.achievable_deceleration_mps2(1.0) < 9.81);
+}
