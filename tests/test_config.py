@@ -31,6 +31,11 @@ VEHICLE_FIELDS = [
     "front_overhang_m",
     "max_brake_force_per_wheel_n",
     "wheel_radius_m",
+    "steering_delay_s",
+    "steering_time_constant_s",
+    "steering_natural_frequency_radps",
+    "steering_damping_ratio",
+    "brake_time_constant_s",
 ]
 
 
@@ -95,6 +100,45 @@ def test_vehicle_requires_every_field(vehicle):
         aes.Vehicle(**vehicle.to_dict(), mass=1.0)
     with pytest.raises(TypeError):
         aes.Vehicle(1800.0)  # type: ignore[misc]  # keyword-only
+
+
+ACTUATOR_FIELDS = VEHICLE_FIELDS[-5:]
+
+
+def test_vehicle_actuator_dynamics_are_optional_and_default_to_the_preset(vehicle, tmp_path: Path):
+    d = vehicle.to_dict()
+    for name in ACTUATOR_FIELDS:
+        del d[name]
+    assert aes.Vehicle(**d) == vehicle
+    assert vehicle.steering_delay_s == 0.0 and vehicle.steering_time_constant_s == 0.1
+    assert vehicle.steering_natural_frequency_radps == 0.0 and vehicle.brake_time_constant_s == 0.05
+    assert vehicle.steering_equivalent_lag_s == pytest.approx(0.1)
+    test_car = vehicle.replace(steering_delay_s=0.1, steering_natural_frequency_radps=8, steering_damping_ratio=0.7)
+    assert test_car.steering_equivalent_lag_s == pytest.approx(0.1 + 2 * 0.7 / 8)
+    # A vehicle file written before the actuator fields existed reads as the preset's.
+    file = tmp_path / "old.toml"
+    vehicle.to_toml(file)
+    old = "\n".join(line for line in file.read_text().splitlines() if line.split(" = ")[0] not in ACTUATOR_FIELDS)
+    file.write_text(old + "\n")
+    assert aes.Vehicle.from_toml(file) == vehicle
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("steering_delay_s", 0.6),
+        ("steering_delay_s", -0.01),
+        ("steering_time_constant_s", 0.0),
+        ("steering_natural_frequency_radps", 0.5),
+        ("steering_natural_frequency_radps", float("nan")),
+        ("steering_damping_ratio", 0.05),
+        ("brake_time_constant_s", 3.0),
+    ],
+)
+def test_vehicle_bad_actuator_field_is_named(vehicle, field, value):
+    with pytest.raises(aes.InputError) as err:
+        vehicle.replace(**{field: value})
+    assert err.value.field == field
 
 
 @pytest.mark.parametrize(

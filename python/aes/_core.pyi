@@ -72,8 +72,11 @@ class InputError(ValueError):
 class Vehicle:
     """Physical parameters of the ego vehicle (SI units, ISO 8855 axes).
 
-    Immutable and validated when built. Every field is a required keyword;
-    ``Vehicle.passenger_car()`` is the documented preset and
+    Immutable and validated when built. Every field is a required keyword
+    except the actuator dynamics (``steering_delay_s``,
+    ``steering_time_constant_s``, ``steering_natural_frequency_radps`` (0: a
+    first-order servo), ``steering_damping_ratio``, ``brake_time_constant_s``),
+    which default to the preset's; ``Vehicle.passenger_car()`` is the documented preset and
     ``replace(**changes)`` returns a validated copy.
 
     Raises:
@@ -102,6 +105,11 @@ class Vehicle:
         front_overhang_m: _Real,
         max_brake_force_per_wheel_n: _Real,
         wheel_radius_m: _Real,
+        steering_delay_s: _Real = ...,
+        steering_time_constant_s: _Real = ...,
+        steering_natural_frequency_radps: _Real = ...,
+        steering_damping_ratio: _Real = ...,
+        brake_time_constant_s: _Real = ...,
     ) -> Vehicle: ...
     @staticmethod
     def passenger_car() -> Vehicle:
@@ -125,6 +133,11 @@ class Vehicle:
         front_overhang_m: _Real = ...,
         max_brake_force_per_wheel_n: _Real = ...,
         wheel_radius_m: _Real = ...,
+        steering_delay_s: _Real = ...,
+        steering_time_constant_s: _Real = ...,
+        steering_natural_frequency_radps: _Real = ...,
+        steering_damping_ratio: _Real = ...,
+        brake_time_constant_s: _Real = ...,
     ) -> Vehicle:
         """A validated copy with the given fields changed."""
     @staticmethod
@@ -191,6 +204,24 @@ class Vehicle:
     @property
     def wheel_radius_m(self) -> float:
         """Tyre rolling radius, m."""
+    @property
+    def steering_delay_s(self) -> float:
+        """Steering setpoint transport delay T_d, s."""
+    @property
+    def steering_time_constant_s(self) -> float:
+        """Time constant of the first-order steering servo, s."""
+    @property
+    def steering_natural_frequency_radps(self) -> float:
+        """Natural frequency ω_n of the second-order steering servo, rad/s (0: first order)."""
+    @property
+    def steering_damping_ratio(self) -> float:
+        """Damping ratio ζ of the second-order steering servo."""
+    @property
+    def brake_time_constant_s(self) -> float:
+        """Time constant of the brake actuator lag, s."""
+    @property
+    def steering_equivalent_lag_s(self) -> float:
+        """Equivalent dead time of the steering system T_d + τ_eq, s (τ_eq: τ or 2ζ/ω_n)."""
     @property
     def wheelbase_m(self) -> float:
         """Wheelbase l = a + b, m."""
@@ -1147,6 +1178,11 @@ class StepOutput:
     def input_issue(self) -> str | None:
         """The input the core refused this cycle, by name (``"ego.speed_mps"``,
         ``"mu"``, ``"heading_to_road_rad"``, ...), or None."""
+    @property
+    def unavailable_reason(self) -> str | None:
+        """Why the AES could not run (plan or check its path) this cycle, by
+        field name: an out-of-range input (as ``input_issue``) or the planning's
+        error (``"drivable"``, a capacity, ...); None when it ran."""
     @property
     def time_issue(self) -> Literal["stale", "jump"] | None:
         """Whether this cycle's ``time_s`` fitted the sequence of cycle times:

@@ -381,6 +381,14 @@ def _print_simulation(m: dict[str, Any]) -> None:
             f"{m['max_deceleration_mps2']:.2f} m/s^2, road departure {m['max_road_departure_m']:.3f} m",
         )
     )
+    if m["aes_unavailable_reason"] is not None:
+        rows.append(
+            (
+                "AES UNAVAILABLE",
+                f"{m['aes_unavailable_cycles']} cycle(s), first at {_fmt(m['aes_unavailable_first_s'], 's', 2)}: "
+                f"{m['aes_unavailable_reason']}",
+            )
+        )
     if m["aeb_baseline_collision"] is not None:
         aeb = (
             f"COLLISION at {_fmt(m['aeb_baseline_impact_speed_mps'], 'm/s', 2)}"

@@ -386,6 +386,9 @@ class SimulationResult:
             "regulation_end_time_s": self.regulation_end_time_s(),
             "ttc_infinite_from_s": self.ttc_infinite_from_s() if k is not None else None,
             "final_speed_mps": float(s["final_speed_mps"]),
+            "aes_unavailable_reason": s.get("aes_unavailable_reason"),
+            "aes_unavailable_first_s": _finite_or_none(s.get("aes_unavailable_first_s")),
+            "aes_unavailable_cycles": int(s.get("aes_unavailable_cycles", 0)),
             "aeb_baseline_collision": None if base is None else bool(base["collision"]),
             "aeb_baseline_impact_speed_mps": None if base is None else _finite_or_none(base["impact_speed_mps"]),
             "aeb_baseline_min_distance_m": None

@@ -47,7 +47,9 @@ use crate::state_machine::{
     TransitionReason,
 };
 use crate::target::{Prediction, Target, TargetSet, TrackedTarget, Trajectory, TrajectoryPoint};
-use crate::trigger::{time_to_collision_s, time_to_evade_s, trigger_decision, TriggerDecision};
+use crate::trigger::{
+    time_to_collision_s, time_to_evade_with_dead_time_s, trigger_decision, TriggerDecision,
+};
 use crate::tuning::Tuning;
 use crate::vehicle::Vehicle;
 
@@ -154,6 +156,13 @@ pub enum InputIssue {
     Invalid(&'static str),
 }
 
+/// Smallest friction coefficient μ the step accepts (`StepInput::mu`).
+pub const MIN_FRICTION_COEFFICIENT: f64 = 0.05;
+/// Largest friction coefficient μ the step accepts (`StepInput::mu`): beyond
+/// it the capability model (one μ per axle, no load sensitivity) is outside
+/// the range of road tyres; simulator scenarios are refused above it.
+pub const MAX_FRICTION_COEFFICIENT: f64 = 1.5;
+
 /// Largest time step between two cycles that still counts as regular, in
 /// cycles of [`AesConfig::cycle_dt_s`]: a larger gap (forward or backward)
 /// is a [`TimeIssue::Jump`]. Pending a `Tuning` field.
@@ -231,6 +240,11 @@ pub struct StepOutput {
     pub active_mode: Option<ControlMode>,
     /// Whether this cycle's time fits the cycle sequence.
     pub time_issue: TimeIssue,
+    /// Why the AES could not run (plan, or check its path) this cycle, by
+    /// field name, or None: an out-of-range input (as `input_issue`), or the
+    /// error of the planning or path evaluation (e.g. an inconsistent
+    /// drivable space, a capacity). The AES is never off without a word.
+    pub unavailable_reason: Option<&'static str>,
 }
 
 /// A manoeuvre being driven.
@@ -295,6 +309,8 @@ pub struct Aes {
     replans: u32,
     /// Latest accepted cycle time, s (None before the first cycle).
     last_time_s: Option<f64>,
+    /// The error of this cycle's planning or path evaluation, if any.
+    plan_error: Option<AesError>,
 }
 
 /// The actuation a manoeuvre can use with the working actuators: the
@@ -513,7 +529,13 @@ fn validate_step_input(input: &StepInput) -> Result<(), AesError> {
         1.5,
         "must be in [-1.5, 1.5] rad",
     )?;
-    check_range("mu", input.mu, 0.05, 1.5, "must be in [0.05, 1.5]")?;
+    check_range(
+        "mu",
+        input.mu,
+        MIN_FRICTION_COEFFICIENT,
+        MAX_FRICTION_COEFFICIENT,
+        "must be in [0.05, 1.5]",
+    )?;
     Ok(())
 }
 
@@ -540,6 +562,7 @@ impl Aes {
             fine_path: FinePath::default(),
             replans: 0,
             last_time_s: None,
+            plan_error: None,
         })
     }
 
@@ -652,29 +675,27 @@ impl Aes {
             scenario: scenario_for(mode, tuning.use_prebraking),
         };
         self.selected = None;
-        if plan_paths(
+        if let Err(e) = plan_paths(
             &self.config.vehicle,
             tuning,
             &plan_input,
             &mut self.path_set,
-        )
-        .is_err()
-        {
+        ) {
             self.path_set.clear();
             self.evaluations.clear();
+            self.plan_error = Some(e);
             return false;
         }
-        if evaluate_paths(
+        if let Err(e) = evaluate_paths(
             &self.config.vehicle,
             tuning,
             self.path_set.paths(),
             &self.targets_scratch,
             input.drivable,
             &mut self.evaluations,
-        )
-        .is_err()
-        {
+        ) {
             self.evaluations.clear();
+            self.plan_error = Some(e);
             return false;
         }
         // Only a path the controller can be given is selectable: one whose
@@ -744,6 +765,7 @@ impl Aes {
             Err(e) => InputIssue::Invalid(e.field()),
         };
         let inputs_ok = input_issue == InputIssue::None;
+        self.plan_error = None;
         let (time_issue, fresh) = self.check_time(input.time_s);
         // Stale inputs count as a perception failure for this cycle.
         let perception_ok = input.perception_ok && fresh;
@@ -782,6 +804,7 @@ impl Aes {
             active_path_invalid: false,
             active_mode: None,
             time_issue,
+            unavailable_reason: None,
         };
 
         let mut events = Events::nominal();
@@ -823,10 +846,19 @@ impl Aes {
                 let feasible = self.plan_now(input, brake_ok, plan_mode);
                 planned = true;
                 events.feasible_path = feasible;
+                // The planner's dead segment (the steering setpoint delay)
+                // counts in full in the time to evade.
+                let dead_s = if scenario_for(plan_mode, self.config.tuning.use_prebraking).steering() {
+                    self.config.vehicle.steering_delay_s
+                } else {
+                    0.0
+                };
                 out.tte_s = self
                     .selected
                     .and_then(|i| self.path_set.paths().get(i))
-                    .map_or(f64::INFINITY, |p| time_to_evade_s(p, &self.config.tuning));
+                    .map_or(f64::INFINITY, |p| {
+                        time_to_evade_with_dead_time_s(p, &self.config.tuning, dead_s)
+                    });
                 out.ttc_s = self.ttc_now(input);
                 events.trigger = trigger_decision(out.ttc_s, out.tte_s, &self.config.tuning);
                 out.trigger = events.trigger;
@@ -958,6 +990,10 @@ impl Aes {
                 out.active_mode = c.active_mode;
             }
         }
+        out.unavailable_reason = match input_issue {
+            InputIssue::Invalid(field) => Some(field),
+            InputIssue::None => self.plan_error.map(|e| e.field()),
+        };
         out
     }
 }

@@ -660,14 +660,18 @@ pub fn differential_braking_curvature_per_m(
 ///
 /// ρ̇_max,steering = δ̇_max / (l + K_us·v²),  δ̇_max = `max_road_wheel_rate_radps`,
 ///
-/// the quasi-static bound: a path whose curvature changes faster needs a
+/// divided by the servo's rate overshoot p ≥ 1
+/// ([`Vehicle::steering_servo_rate_overshoot`]: 1 for a first-order servo,
+/// 1.21 for a second-order one at ζ 0.7), the peak rate the lead-compensated
+/// servo needs per unit of a ramped request; the quasi-static bound: a path whose curvature changes faster needs a
 /// road-wheel rate the actuator does not have (the yaw and side-slip
 /// dynamics add their own lag on top, which the controller's ramp
 /// feed-forward compensates only within this rate). Same denominator floor as
 /// [`steering_curvature_per_m`]; v = 0 gives the kinematic δ̇_max/l.
 #[must_use]
 pub fn steering_curvature_rate_per_m_s(vehicle: &Vehicle, speed_mps: f64) -> f64 {
-    abs(vehicle.max_road_wheel_rate_radps) / steady_state_steering_gain_m(vehicle, speed_mps)
+    abs(vehicle.max_road_wheel_rate_radps)
+        / (vehicle.steering_servo_rate_overshoot() * steady_state_steering_gain_m(vehicle, speed_mps))
 }
 
 /// ρ̇_max of a scenario, 1/(m·s) (> 0 for a validated tuning).

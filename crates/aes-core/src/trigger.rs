@@ -155,6 +155,29 @@ pub fn time_to_evade_s(path: &Path, tuning: &Tuning) -> f64 {
     }
 }
 
+/// Time to evade of a path that starts with a dead segment of `dead_time_s`
+/// (the steering setpoint delay, [`crate::planner::plan_paths`]), s:
+/// T_d + `tuning.tte_factor` · (t8 − T_d). The factor shortens the evasive
+/// part of the path (the collision is avoided before the heading is back
+/// along the road); nothing is avoided during the dead segment, so it
+/// counts in full. T_d is clamped to [0, t8]; T_d = 0 is
+/// [`time_to_evade_s`].
+#[must_use]
+pub fn time_to_evade_with_dead_time_s(path: &Path, tuning: &Tuning, dead_time_s: f64) -> f64 {
+    let t8_s = path.t8_s();
+    let dead = if dead_time_s > 0.0 {
+        dead_time_s.min(t8_s.max(0.0))
+    } else {
+        0.0
+    };
+    let tte_s = dead + tuning.tte_factor * (t8_s - dead);
+    if t8_s >= 0.0 && tte_s.is_finite() {
+        tte_s
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// Horizon of the time to collision, s: `(MAX_COARSE_SAMPLES − 1) ·
 /// tuning.coarse_dt_s`, the longest prediction the coarse collision grid
 /// holds at the configured step (6.3 s with the standard 0.1 s). A collision

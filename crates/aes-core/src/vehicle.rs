@@ -50,6 +50,51 @@ pub struct Vehicle {
     pub max_brake_force_per_wheel_n: f64,
     /// Tyre rolling radius, m (brake torque = force × radius).
     pub wheel_radius_m: f64,
+    /// Transport delay T_d of the steering request (bus and EPS ECU cycles)
+    /// before the servo starts to act on it, s, in [0, 0.5]. The motion
+    /// controller compensates it by predicting the error state T_d ahead.
+    /// Default 0 (older files without the field read as the preset).
+    #[serde(default = "defaults::steering_delay_s")]
+    pub steering_delay_s: f64,
+    /// Time constant τ_δ of the first-order steering servo
+    /// δ̇ = (δ_c − δ)/τ_δ, s, in [0.001, 2]; not used when
+    /// `steering_natural_frequency_radps` is set (> 0). Default 0.1 s.
+    #[serde(default = "defaults::steering_time_constant_s")]
+    pub steering_time_constant_s: f64,
+    /// Natural frequency ω_n of a second-order steering position servo
+    /// δ/δ_c = ω_n²/(s² + 2ζω_n s + ω_n²), rad/s: 0 (the default) selects the
+    /// first-order servo `steering_time_constant_s`; otherwise in [1, 200].
+    #[serde(default = "defaults::steering_natural_frequency_radps")]
+    pub steering_natural_frequency_radps: f64,
+    /// Damping ratio ζ of the second-order steering servo, in [0.1, 5]
+    /// (used only with `steering_natural_frequency_radps` > 0). Default 0.7.
+    #[serde(default = "defaults::steering_damping_ratio")]
+    pub steering_damping_ratio: f64,
+    /// Time constant τ_b of the first-order brake actuator lag (pressure
+    /// build-up), s, in [0.001, 2]. Default 0.05 s.
+    #[serde(default = "defaults::brake_time_constant_s")]
+    pub brake_time_constant_s: f64,
+}
+
+/// Defaults of the actuator-dynamics fields (those of
+/// [`Vehicle::passenger_car`]), so that a vehicle file written before they
+/// existed still reads as before.
+mod defaults {
+    pub(super) const fn steering_delay_s() -> f64 {
+        0.0
+    }
+    pub(super) const fn steering_time_constant_s() -> f64 {
+        0.1
+    }
+    pub(super) const fn steering_natural_frequency_radps() -> f64 {
+        0.0
+    }
+    pub(super) const fn steering_damping_ratio() -> f64 {
+        0.7
+    }
+    pub(super) const fn brake_time_constant_s() -> f64 {
+        0.05
+    }
 }
 
 impl Vehicle {
@@ -69,6 +114,10 @@ impl Vehicle {
     ///   3.7 mrad per m/s² (2.1°/g), a mildly understeering car.
     /// - δ_max 0.55 rad, 0.7 rad/s road-wheel rate, steering ratio 15.5, 8 kN per
     ///   wheel brake force, 0.37 m rolling radius (235/55 R19): typical values.
+    /// - actuators: a directly driven EPS position loop with no setpoint delay
+    ///   and a first-order lag of 0.1 s, brakes with a 0.05 s lag (assumptions,
+    ///   the simulator's default plant; a retrofitted steering-wheel setpoint
+    ///   interface is slower, see the lane-change scenarios).
     #[must_use]
     pub const fn passenger_car() -> Self {
         Self {
@@ -88,6 +137,11 @@ impl Vehicle {
             front_overhang_m: 0.95,
             max_brake_force_per_wheel_n: 8000.0,
             wheel_radius_m: 0.37,
+            steering_delay_s: defaults::steering_delay_s(),
+            steering_time_constant_s: defaults::steering_time_constant_s(),
+            steering_natural_frequency_radps: defaults::steering_natural_frequency_radps(),
+            steering_damping_ratio: defaults::steering_damping_ratio(),
+            brake_time_constant_s: defaults::brake_time_constant_s(),
         }
     }
 
@@ -187,6 +241,43 @@ impl Vehicle {
             2.0,
             "must be in [0.05, 2] m",
         )?;
+        check_range(
+            "steering_delay_s",
+            self.steering_delay_s,
+            0.0,
+            0.5,
+            "must be in [0, 0.5] s",
+        )?;
+        check_range(
+            "steering_time_constant_s",
+            self.steering_time_constant_s,
+            1.0e-3,
+            2.0,
+            "must be in [0.001, 2] s",
+        )?;
+        if self.steering_natural_frequency_radps != 0.0 {
+            check_range(
+                "steering_natural_frequency_radps",
+                self.steering_natural_frequency_radps,
+                1.0,
+                200.0,
+                "must be 0 (first-order servo) or in [1, 200] rad/s",
+            )?;
+        }
+        check_range(
+            "steering_damping_ratio",
+            self.steering_damping_ratio,
+            0.1,
+            5.0,
+            "must be in [0.1, 5]",
+        )?;
+        check_range(
+            "brake_time_constant_s",
+            self.brake_time_constant_s,
+            1.0e-3,
+            2.0,
+            "must be in [0.001, 2] s",
+        )?;
         if self.rear_overhang_m() < 0.0 {
             return Err(AesError::Inconsistent {
                 field: "length_m",
@@ -256,6 +347,84 @@ impl Vehicle {
     }
 }
 
+impl Vehicle {
+    /// Whether the steering servo is the second-order one
+    /// (`steering_natural_frequency_radps` > 0).
+    #[must_use]
+    pub fn has_second_order_steering_servo(&self) -> bool {
+        self.steering_natural_frequency_radps > 0.0
+    }
+
+    /// Ramp-following lag of the steering servo alone, s: τ_δ for the
+    /// first-order servo, 2ζ/ω_n for the second-order one.
+    ///
+    /// Derivation: for a ramp request r(t) = ṙ·t the steady error of
+    /// H(s) = 1/(1 + τs) is ṙ·τ, and of H(s) = ω_n²/(s² + 2ζω_n s + ω_n²) it is
+    /// ṙ·2ζ/ω_n (final value of (1 − H(s))·ṙ/s²): after the transient the
+    /// servo follows a ramp exactly that much later. It is also the first
+    /// moment (mean delay) of either servo's impulse response.
+    #[must_use]
+    pub fn steering_servo_lag_s(&self) -> f64 {
+        if self.has_second_order_steering_servo() {
+            2.0 * self.steering_damping_ratio / self.steering_natural_frequency_radps
+        } else {
+            self.steering_time_constant_s
+        }
+    }
+
+    /// Peak of the servo's rate, per unit of the requested rate, when the
+    /// lead-compensated request δ_c = δ_des + τ_eq·δ̇_des starts a ramp of
+    /// δ_des (dimensionless, ≥ 1): the road-wheel rate the actuator must give
+    /// to follow a planned curvature ramp.
+    ///
+    /// Derivation: the servo's rate is ṙ·(s(t) + τ_eq·h(t)) with s and h the
+    /// step and impulse responses. First order: 1 − e^(−t/τ) + e^(−t/τ) = 1.
+    /// Second order, in x = ω_n·t with β = √|1 − ζ²|:
+    /// f(x) = 1 − e^(−ζx)·(cos βx − (ζ/β)·sin βx) (ζ < 1; cosh/sinh for ζ > 1,
+    /// 1 − e^(−x)(1 − x) for ζ = 1), whose first maximum solves
+    /// 2ζ·cos βx + ((1 − 2ζ²)/β)·sin βx = 0. E.g. 1.21 at ζ = 0.7, 1.135 at
+    /// ζ = 1.
+    #[must_use]
+    pub fn steering_servo_rate_overshoot(&self) -> f64 {
+        if !self.has_second_order_steering_servo() {
+            return 1.0;
+        }
+        let z = self.steering_damping_ratio;
+        let e = |x: f64| libm::exp(-z * x);
+        let peak = if (z - 1.0).abs() < 1.0e-9 {
+            // f(x) = 1 − e^(−x)(1 − x), maximum at x = 2.
+            1.0 + libm::exp(-2.0)
+        } else if z < 1.0 {
+            let beta = libm::sqrt(1.0 - z * z);
+            // 2ζ cos θ + c sin θ = ρ cos(θ − φ), φ = atan2(c, 2ζ): zero at θ = π/2 + φ.
+            let phi = libm::atan2((1.0 - 2.0 * z * z) / beta, 2.0 * z);
+            let theta = core::f64::consts::FRAC_PI_2 + phi;
+            let x = theta / beta;
+            1.0 - e(x) * (libm::cos(theta) - z / beta * libm::sin(theta))
+        } else {
+            let beta = libm::sqrt(z * z - 1.0);
+            // 2ζ cosh θ + ((1 − 2ζ²)/β) sinh θ = 0: tanh θ = 2ζβ/(2ζ² − 1) < 1.
+            let theta = libm::atanh(2.0 * z * beta / (2.0 * z * z - 1.0));
+            let x = theta / beta;
+            1.0 - e(x) * (libm::cosh(theta) - z / beta * libm::sinh(theta))
+        };
+        if peak.is_finite() {
+            peak.max(1.0)
+        } else {
+            1.0
+        }
+    }
+
+    /// Equivalent dead time of the whole steering system, s: the setpoint
+    /// delay plus the servo's ramp-following lag, T_d + τ_eq. A ramped
+    /// curvature request is realised that much later (`docs/paper-notes.md`,
+    /// "The self-model of the actuators").
+    #[must_use]
+    pub fn steering_equivalent_lag_s(&self) -> f64 {
+        self.steering_delay_s + self.steering_servo_lag_s()
+    }
+}
+
 impl Default for Vehicle {
     fn default() -> Self {
         Self::passenger_car()
@@ -263,6 +432,7 @@ impl Default for Vehicle {
 }
 
 #[cfg(test)]
+#[allow(clippy::arithmetic_side_effects)]
 mod tests {
     use super::*;
 
@@ -291,5 +461,83 @@ mod tests {
         let mut v = Vehicle::passenger_car();
         v.length_m = 3.0;
         assert_eq!(v.validate().unwrap_err().field(), "length_m");
+        for (name, set) in [
+            (
+                "steering_delay_s",
+                (|v, x| v.steering_delay_s = x) as fn(&mut Vehicle, f64),
+            ),
+            ("steering_time_constant_s", |v, x| {
+                v.steering_time_constant_s = x
+            }),
+            ("steering_natural_frequency_radps", |v, x| {
+                v.steering_natural_frequency_radps = x;
+            }),
+            ("steering_damping_ratio", |v, x| {
+                v.steering_damping_ratio = x
+            }),
+            ("brake_time_constant_s", |v, x| v.brake_time_constant_s = x),
+        ] {
+            for bad in [f64::NAN, -0.5, 0.6 * 1.0e3] {
+                let mut v = Vehicle::passenger_car();
+                set(&mut v, bad);
+                assert_eq!(v.validate().unwrap_err().field(), name, "{bad}");
+            }
+        }
+        let mut v = Vehicle::passenger_car();
+        v.steering_natural_frequency_radps = 0.5;
+        assert_eq!(
+            v.validate().unwrap_err().field(),
+            "steering_natural_frequency_radps"
+        );
+    }
+
+    #[test]
+    fn rate_overshoot_is_the_peak_of_the_compensated_ramp_response() {
+        let mut v = Vehicle::passenger_car();
+        assert_eq!(v.steering_servo_rate_overshoot(), 1.0);
+        for (wn, z) in [(8.0, 0.7), (12.0, 0.4), (10.0, 1.0), (15.0, 1.8), (9.0, 0.999_999)] {
+            v.steering_natural_frequency_radps = wn;
+            v.steering_damping_ratio = z;
+            // Simulate the servo on the compensated ramp request r + τ_eq·ṙ.
+            let tau = v.steering_servo_lag_s();
+            let (rate, dt) = (1.0, 1.0e-5);
+            let (mut d, mut dd, mut peak) = (0.0_f64, 0.0_f64, 0.0_f64);
+            for k in 0..300_000 {
+                let r = rate * (f64::from(k) * dt + tau);
+                let acc = wn * wn * (r - d) - 2.0 * z * wn * dd;
+                dd += acc * dt;
+                d += dd * dt;
+                peak = peak.max(dd);
+            }
+            let p = v.steering_servo_rate_overshoot();
+            assert!((p - peak / rate).abs() < 2e-3, "{wn} {z}: {p} vs {peak}");
+        }
+    }
+
+    #[test]
+    fn steering_lag_is_the_ramp_following_lag_of_the_servo() {
+        let mut v = Vehicle::passenger_car();
+        assert!(!v.has_second_order_steering_servo());
+        assert_eq!(v.steering_equivalent_lag_s(), 0.1);
+        v.steering_delay_s = 0.1;
+        v.steering_natural_frequency_radps = 8.0;
+        v.steering_damping_ratio = 0.7;
+        v.validate().unwrap();
+        // The lane-change car's identified steering system: 0.1 + 1.4/8 s.
+        assert!((v.steering_equivalent_lag_s() - 0.275).abs() < 1e-12);
+        // Ramp error of the second-order servo by simulation: after the
+        // transient, r(t) − δ(t) → ṙ·2ζ/ω_n.
+        let (wn, z, rate, dt) = (8.0, 0.7, 0.3, 1.0e-4);
+        let (mut d, mut dd) = (0.0_f64, 0.0_f64);
+        let steps = 60_000;
+        for k in 0..steps {
+            let r = rate * f64::from(k) * dt;
+            let acc = wn * wn * (r - d) - 2.0 * z * wn * dd;
+            dd += acc * dt;
+            d += dd * dt;
+        }
+        let r_end = rate * f64::from(steps) * dt;
+        let lag = (r_end - d) / rate;
+        assert!((lag - v.steering_servo_lag_s()).abs() < 2e-3, "{lag}");
     }
 }

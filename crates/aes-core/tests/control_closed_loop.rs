@@ -20,7 +20,7 @@
 //! - robustness: every output finite for arbitrary (NaN, ∞) inputs.
 
 use aes_core::control::allocation::{yaw_moment_of_forces_nm, FL, FR, RL, RR};
-use aes_core::control::controller::{active_mode, STEERING_ACTUATOR_TIME_CONSTANT_S};
+use aes_core::control::controller::active_mode;
 use aes_core::control::gains::input_direction;
 use aes_core::control::model::{error_model, single_track};
 use aes_core::control::{
@@ -494,7 +494,7 @@ struct Car {
     vy: f64,
     r: f64,
     /// Actual road-wheel angle: the steering actuator's first-order lag
-    /// (τ = `STEERING_ACTUATOR_TIME_CONSTANT_S`) of the command.
+    /// (τ = `Vehicle::steering_servo_lag_s`) of the command.
     delta: f64,
 }
 
@@ -502,7 +502,7 @@ fn car_derivative(plant: &Vehicle, u: f64, c: &Car, command: f64, mz: f64) -> [f
     let st = single_track(plant, u).unwrap();
     let [vyd, rd] = st.derivative([c.vy, c.r], [c.delta, mz]);
     let (s, co) = c.psi.sin_cos();
-    let delta_dot = (command - c.delta) / STEERING_ACTUATOR_TIME_CONSTANT_S;
+    let delta_dot = (command - c.delta) / plant.steering_servo_lag_s();
     [
         u * co - c.vy * s,
         u * s + c.vy * co,
@@ -824,7 +824,7 @@ fn steering_is_angle_and_rate_limited() {
     input.mode = ControlMode::Steering;
     input.ego_in_path_frame.y_m = -20.0;
     let mut state = ControllerState::new();
-    let tau = STEERING_ACTUATOR_TIME_CONSTANT_S;
+    let tau = v.steering_servo_lag_s();
     let rate = v.max_road_wheel_rate_radps;
     let mut actual: f64 = 0.0;
     let mut hit_angle_limit = false;
@@ -1065,7 +1065,7 @@ fn probed_closed_loop(v: &Vehicle, u: f64, mode: ControlMode) -> nalgebra::SMatr
         }
     }
     let st = single_track(v, u).unwrap();
-    let tau = STEERING_ACTUATOR_TIME_CONSTANT_S;
+    let tau = v.steering_servo_lag_s();
     let mut a = nalgebra::SMatrix::<f64, 5, 5>::zeros();
     a[(0, 1)] = u;
     a[(0, 2)] = 1.0;
@@ -1093,7 +1093,7 @@ fn lag_compensated_loop_has_the_designed_poles_and_the_actuator_pole() {
     // constant disturbance): eig(A + B K) ∪ {0}.
     let v = Vehicle::passenger_car();
     let t = Tuning::standard();
-    let tau = STEERING_ACTUATOR_TIME_CONSTANT_S;
+    let tau = v.steering_servo_lag_s();
     for mode in MODES {
         for u in [8.0, 65.0 / 3.6, 20.0, 30.0] {
             let a = probed_closed_loop(&v, u, mode);
@@ -1123,7 +1123,7 @@ fn uncompensated_law_with_the_actuator_lag_is_poorly_damped_at_65_kmh() {
     // change (docs/paper-notes.md).
     let v = Vehicle::passenger_car();
     let t = Tuning::standard();
-    let tau = STEERING_ACTUATOR_TIME_CONSTANT_S;
+    let tau = v.steering_servo_lag_s();
     let u = 65.0 / 3.6;
     let k = lateral_gains(&v, u, t.controller_poles_per_s, ControlMode::Steering, 0.0).unwrap();
     let em = error_model(&v, u).unwrap();

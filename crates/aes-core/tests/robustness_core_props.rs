@@ -15,7 +15,6 @@
 
 use aes_core::capability::{estimate_capabilities, CapabilityInput, Scenario};
 use aes_core::control::allocation::yaw_moment_of_forces_nm;
-use aes_core::control::controller::STEERING_ACTUATOR_TIME_CONSTANT_S;
 use aes_core::control::{
     allocate_brakes, tracking_errors, wheel_force_limits_n, ControlInput, ControlMode,
     ControllerState, MotionController, Pose2,
@@ -317,7 +316,7 @@ proptest! {
             prop_assert!(out.steering_angle_rad.abs() <= max, "{out:?}");
             if measured.is_finite() && measured.abs() <= max {
                 let window = v.max_road_wheel_rate_radps
-                    * STEERING_ACTUATOR_TIME_CONSTANT_S.max(dt);
+                    * v.steering_servo_lag_s().max(dt);
                 prop_assert!((out.steering_angle_rad - measured).abs() <= window + 1e-12);
             }
         }

@@ -756,6 +756,24 @@ fn odometry_poses_beyond_the_resolution_bounds_are_input_issues() {
 }
 
 #[test]
+fn the_step_says_why_the_aes_cannot_run() {
+    // An out-of-range μ (the scenario files used to accept 1.5 < μ ≤ 2): the
+    // AES cannot run, and the output names the input every such cycle.
+    use aes_core::aes::MAX_FRICTION_COEFFICIENT;
+    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    sim.run_until(AesState::Monitoring, 10).unwrap();
+    let out = sim.step();
+    assert_eq!(out.unavailable_reason, None);
+    for _ in 0..3 {
+        let out = sim.step_with(|c| c.mu = MAX_FRICTION_COEFFICIENT + 0.1);
+        assert_eq!(out.unavailable_reason, Some("mu"));
+        assert_eq!(out.input_issue, InputIssue::Invalid("mu"));
+    }
+    let out = sim.step_with(|c| c.mu = MAX_FRICTION_COEFFICIENT);
+    assert_eq!(out.unavailable_reason, None);
+}
+
+#[test]
 fn a_path_too_long_for_the_controller_is_never_started() {
     // μ = 0.1 at 30 m/s: the evasive paths last ≈ 15 s, more than the fine
     // resampling holds ((MAX_FINE_SAMPLES − 1) × 0.01 s = 10.23 s). Before

@@ -30,7 +30,6 @@
 
 use aes_core::aes::{AesConfig, InputIssue, StepInput, StepOutput, TimeIssue};
 use aes_core::control::allocation::yaw_moment_of_forces_nm;
-use aes_core::control::controller::STEERING_ACTUATOR_TIME_CONSTANT_S;
 use aes_core::control::{wheel_force_limits_n, ControlMode};
 use aes_core::limits::MAX_PATHS;
 use aes_core::state_machine::AesState;
@@ -178,8 +177,8 @@ pub fn check_step(
             ));
         }
         if measured.abs() <= max {
-            let window = v.max_road_wheel_rate_radps
-                * STEERING_ACTUATOR_TIME_CONSTANT_S.max(config.cycle_dt_s);
+            let window =
+                v.max_road_wheel_rate_radps * v.steering_servo_lag_s().max(config.cycle_dt_s);
             if (out.steering_angle_rad - measured).abs() > window + 1e-9 {
                 return Err(format!(
                     "steering command {} more than {window} rad from the measured {measured}",

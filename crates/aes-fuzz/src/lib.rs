@@ -201,7 +201,7 @@ impl Plant {
         } else {
             driver_angle_rad
         };
-        let tau = aes_core::control::controller::STEERING_ACTUATOR_TIME_CONSTANT_S;
+        let tau = v.steering_servo_lag_s();
         let rate = ((target - self.wheel_angle_rad) / tau)
             .clamp(-v.max_road_wheel_rate_radps, v.max_road_wheel_rate_radps);
         self.wheel_angle_rad += rate * dt;

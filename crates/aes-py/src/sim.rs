@@ -729,6 +729,12 @@ fn summary_dict<'py>(py: Python<'py>, r: &SimResult) -> PyResult<Bound<'py, PyDi
     d.set_item("final_speed_mps", s.final_speed_mps)?;
     d.set_item("final_s_m", s.final_s_m)?;
     d.set_item("final_lateral_offset_m", s.final_lateral_offset_m)?;
+    d.set_item(
+        "aes_unavailable_reason",
+        s.aes_unavailable_reason.as_deref(),
+    )?;
+    d.set_item("aes_unavailable_first_s", s.aes_unavailable_first_s)?;
+    d.set_item("aes_unavailable_cycles", s.aes_unavailable_cycles)?;
     Ok(d)
 }
 

@@ -365,6 +365,14 @@ impl PyStepOutput {
         }
     }
 
+    /// Why the AES could not run (plan or check its path) this cycle, by
+    /// field name: an out-of-range input (as `input_issue`) or the
+    /// planning's error; None when it ran.
+    #[getter]
+    fn unavailable_reason(&self) -> Option<&'static str> {
+        self.inner.unavailable_reason
+    }
+
     /// Whether this cycle's `time_s` fitted the sequence of cycle times:
     /// "stale" (it did not advance: the inputs were treated as a perception
     /// loss), "jump" (more than 10 cycles forward or back: a running

@@ -36,7 +36,7 @@ macro_rules! fields {
 }
 
 /// Every field of [`Vehicle`], in declaration (and TOML) order.
-const FIELDS: [Field; 16] = fields!(
+const FIELDS: [Field; 21] = fields!(
     mass_kg,
     yaw_inertia_kgm2,
     cog_to_front_axle_m,
@@ -53,7 +53,22 @@ const FIELDS: [Field; 16] = fields!(
     front_overhang_m,
     max_brake_force_per_wheel_n,
     wheel_radius_m,
+    steering_delay_s,
+    steering_time_constant_s,
+    steering_natural_frequency_radps,
+    steering_damping_ratio,
+    brake_time_constant_s,
 );
+
+/// Fields that `Vehicle(...)` may omit (the actuator dynamics, added after
+/// the others): they take the preset's values.
+const OPTIONAL: [&str; 5] = [
+    "steering_delay_s",
+    "steering_time_constant_s",
+    "steering_natural_frequency_radps",
+    "steering_damping_ratio",
+    "brake_time_constant_s",
+];
 
 /// Compile-time reminder: adding a field to [`Vehicle`] breaks this
 /// destructuring until the field is also added to [`FIELDS`] (and a getter).
@@ -76,6 +91,11 @@ fn all_fields_are_bound(v: &Vehicle) {
         front_overhang_m: _,
         max_brake_force_per_wheel_n: _,
         wheel_radius_m: _,
+        steering_delay_s: _,
+        steering_time_constant_s: _,
+        steering_natural_frequency_radps: _,
+        steering_damping_ratio: _,
+        brake_time_constant_s: _,
     } = v;
 }
 
@@ -121,7 +141,11 @@ impl PyVehicle {
             }
         }
         if require_all {
-            if let Some((field, _)) = FIELDS.iter().zip(given).find(|(_, g)| !g) {
+            if let Some((field, _)) = FIELDS
+                .iter()
+                .zip(given)
+                .find(|(f, g)| !g && !OPTIONAL.contains(&f.name))
+            {
                 return Err(missing_keyword("Vehicle", field.name));
             }
         }
@@ -134,7 +158,10 @@ impl PyVehicle {
 impl PyVehicle {
     /// Vehicle(*, mass_kg, yaw_inertia_kgm2, ..., wheel_radius_m)
     ///
-    /// Every field is a required keyword argument.
+    /// Every field is a required keyword argument, except the actuator
+    /// dynamics (`steering_delay_s`, `steering_time_constant_s`,
+    /// `steering_natural_frequency_radps`, `steering_damping_ratio`,
+    /// `brake_time_constant_s`), which default to the preset's.
     #[new]
     #[pyo3(signature = (**fields))]
     fn new(fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
@@ -338,5 +365,42 @@ impl PyVehicle {
     #[getter]
     fn wheel_radius_m(&self) -> f64 {
         self.inner.wheel_radius_m
+    }
+
+    /// Steering setpoint transport delay T_d, s.
+    #[getter]
+    fn steering_delay_s(&self) -> f64 {
+        self.inner.steering_delay_s
+    }
+
+    /// Time constant of the first-order steering servo, s.
+    #[getter]
+    fn steering_time_constant_s(&self) -> f64 {
+        self.inner.steering_time_constant_s
+    }
+
+    /// Natural frequency ω_n of the second-order steering servo, rad/s (0: first order).
+    #[getter]
+    fn steering_natural_frequency_radps(&self) -> f64 {
+        self.inner.steering_natural_frequency_radps
+    }
+
+    /// Damping ratio ζ of the second-order steering servo.
+    #[getter]
+    fn steering_damping_ratio(&self) -> f64 {
+        self.inner.steering_damping_ratio
+    }
+
+    /// Time constant of the brake actuator lag, s.
+    #[getter]
+    fn brake_time_constant_s(&self) -> f64 {
+        self.inner.brake_time_constant_s
+    }
+
+    /// Equivalent dead time of the steering system T_d + τ_eq, s (τ_eq: the
+    /// servo's ramp-following lag, τ or 2ζ/ω_n).
+    #[getter]
+    fn steering_equivalent_lag_s(&self) -> f64 {
+        self.inner.steering_equivalent_lag_s()
     }
 }

@@ -142,7 +142,7 @@ impl AesController {
     }
 
     /// The drivable space of this cycle (see the module docs).
-    fn drivable(input: &ControllerInput) -> Option<DrivableSpace> {
+    fn drivable(input: &ControllerInput) -> Result<DrivableSpace, aes_core::AesError> {
         let road = &input.road;
         let k = road.curvature_per_m;
         let length = if abs(k) * DRIVABLE_LENGTH_M > 1.5 {
@@ -156,8 +156,7 @@ impl AesController {
             DEFAULT_STRIP_WIDTH_M,
             length,
             k,
-        )
-        .ok()?;
+        )?;
         for o in &input.obstacles {
             let obb = aes_core::geometry::Obb::from_validated(
                 o.x_m,
@@ -185,7 +184,7 @@ impl AesController {
             // still a Static target for the collision check.
             let _ = space.block(s0, s1, d0, d1);
         }
-        Some(space)
+        Ok(space)
     }
 }
 
@@ -196,11 +195,17 @@ impl Controller for AesController {
 
     fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest {
         let dropped = self.fill_targets(input);
-        let Some(drivable) = Self::drivable(input) else {
-            return ActuatorRequest {
-                status: vec![("aes.adapter_no_drivable_space".into(), 1.0)],
-                ..ActuatorRequest::default()
-            };
+        let drivable = match Self::drivable(input) {
+            Ok(space) => space,
+            Err(e) => {
+                // The road cannot be expressed as a drivable space (e.g. the
+                // ego off the road): the AES cannot run, and says so.
+                return ActuatorRequest {
+                    status: vec![("aes.adapter_no_drivable_space".into(), 1.0)],
+                    unavailable_reason: Some(e.field()),
+                    ..ActuatorRequest::default()
+                };
+            }
         };
         let e = &input.ego;
         let step_input = StepInput {
@@ -239,6 +244,7 @@ impl Controller for AesController {
             road_wheel_angle_rad: steers.then_some(out.steering_angle_rad),
             brake_force_n: out.brake_forces_n,
             intervening: out.state.is_intervening(),
+            unavailable_reason: out.unavailable_reason,
             status: vec![
                 ("aes.state".into(), state_code(out.state)),
                 ("aes.ttc_s".into(), out.ttc_s),

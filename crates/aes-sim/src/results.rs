@@ -173,6 +173,14 @@ pub struct Summary {
     pub final_s_m: f64,
     /// Final lateral offset of the CoG, m.
     pub final_lateral_offset_m: f64,
+    /// Why the controller's function (the AES) could not run, at the first
+    /// cycle it could not (a refused input or an inexpressible road, by field
+    /// name); None when it always ran.
+    pub aes_unavailable_reason: Option<String>,
+    /// Time of that first cycle, s.
+    pub aes_unavailable_first_s: Option<f64>,
+    /// Controller cycles in which it could not run.
+    pub aes_unavailable_cycles: usize,
 }
 
 impl Summary {

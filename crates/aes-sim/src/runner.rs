@@ -125,6 +125,10 @@ pub struct ActuatorRequest {
     pub intervening: bool,
     /// Free-form numeric status, logged as `status.<name>` channels.
     pub status: Vec<(String, f64)>,
+    /// Why the controller's function could not run this cycle (an input it
+    /// refused, a drivable space it could not build, ...), by field name;
+    /// None when it ran. Counted in the summary (`aes_unavailable_*`).
+    pub unavailable_reason: Option<&'static str>,
 }
 
 /// A controller called at the controller cycle.
@@ -189,6 +193,10 @@ struct Tracker {
     max_delta: f64,
     max_departure: f64,
     activation_s: Option<f64>,
+    /// First cycle a controller reported itself unavailable, and why.
+    unavailable_first: Option<(&'static str, f64)>,
+    /// Cycles it reported itself unavailable.
+    unavailable_cycles: usize,
 }
 
 /// Margin by which a target's circumscribed-circle gap must exceed the
@@ -319,6 +327,8 @@ impl Simulation {
                 max_delta: 0.0,
                 max_departure: 0.0,
                 activation_s: None,
+                unavailable_first: None,
+                unavailable_cycles: 0,
             },
             last_request: ActuatorRequest::default(),
             controller_name: String::from("controller"),
@@ -664,6 +674,12 @@ impl Simulation {
             return;
         }
         let t_cycle = self.time_s();
+        if let Some(reason) = request.unavailable_reason {
+            self.tracker.unavailable_cycles = self.tracker.unavailable_cycles.saturating_add(1);
+            if self.tracker.unavailable_first.is_none() {
+                self.tracker.unavailable_first = Some((reason, t_cycle));
+            }
+        }
         if request.intervening && self.tracker.activation_s.is_none() {
             self.tracker.activation_s = Some(t_cycle);
         }
@@ -751,6 +767,12 @@ impl Simulation {
             final_speed_mps: self.state.body.speed_mps(),
             final_s_m: rp.s_m,
             final_lateral_offset_m: rp.d_m,
+            aes_unavailable_reason: self
+                .tracker
+                .unavailable_first
+                .map(|(reason, _)| reason.to_owned()),
+            aes_unavailable_first_s: self.tracker.unavailable_first.map(|(_, t)| t),
+            aes_unavailable_cycles: self.tracker.unavailable_cycles,
         };
         SimResult {
             series: self.series.clone(),

@@ -437,7 +437,9 @@ pub struct Scenario {
     pub driver: Driver,
     /// The sensor.
     pub sensor: Sensor,
-    /// Plant parameters (defaults of [`PlantParams`] plus the file's `[plant]`).
+    /// Plant parameters: the defaults of [`PlantParams`], the actuator
+    /// dynamics of the ego vehicle ([`PlantParams::follow_vehicle_actuators`]),
+    /// then the file's `[plant]`.
     pub plant: PlantParams,
     /// The AEB baseline.
     pub aeb: Aeb,
@@ -683,6 +685,15 @@ impl Scenario {
             toml::from_str(text).map_err(|e| toml_path::to_sim_error(file, text, &e))?;
         let vehicle = resolve_vehicle(file, raw.ego.vehicle.as_ref())?;
         let tuning = resolve_tuning(file, raw.tuning.as_ref())?;
+        // The plant's actuators follow the vehicle (the AES's self-model)
+        // unless the file's [plant] sets them on purpose.
+        let mut plant = raw.plant;
+        let document: toml::Table =
+            toml::from_str(text).map_err(|e| toml_path::to_sim_error(file, text, &e))?;
+        let plant_keys = document.get("plant").and_then(toml::Value::as_table);
+        plant.follow_vehicle_actuators(&vehicle, |key| {
+            plant_keys.is_some_and(|t| t.contains_key(key))
+        });
         let mut obstacles = raw.obstacles;
         for (i, o) in obstacles.iter_mut().enumerate() {
             if o.label.is_empty() {
@@ -713,7 +724,7 @@ impl Scenario {
             },
             driver: raw.driver,
             sensor: raw.sensor,
-            plant: raw.plant,
+            plant,
             aeb: raw.aeb,
             tuning,
             obstacles,
@@ -783,12 +794,13 @@ impl Scenario {
         }
         c.range("road.lane_width_m", r.lane_width_m, 1.0, 10.0, "m")?;
         c.range("road.curvature_per_m", r.curvature_per_m, -0.1, 0.1, "1/m")?;
+        // The core's range: a μ the AES refuses would keep it off every cycle.
         c.range(
             "road.friction_coefficient",
             r.friction_coefficient,
-            0.05,
-            2.0,
-            "",
+            aes_core::aes::MIN_FRICTION_COEFFICIENT,
+            aes_core::aes::MAX_FRICTION_COEFFICIENT,
+            "(the range the AES accepts)",
         )?;
         // Ego.
         let e = &self.ego;
@@ -818,11 +830,28 @@ impl Scenario {
             20.0,
             "rad",
         )?;
+        // The core takes the driver's road-wheel angle within ±1.5 rad.
+        let ratio = e.vehicle.steering_ratio;
+        let wheel_limit = 1.5 * ratio;
+        c.range(
+            "driver.steering_wheel_angle_rad",
+            self.driver.steering_wheel_angle_rad,
+            -wheel_limit,
+            wheel_limit,
+            "rad (±1.5 rad at the road wheel, the range the AES accepts)",
+        )?;
         let mut previous = f64::NEG_INFINITY;
         for (i, [t, a]) in self.driver.steering_wheel_profile.iter().enumerate() {
             let f = format!("driver.steering_wheel_profile[{i}]");
             c.range(&f, *t, 0.0, 1.0e4, "s (time)")?;
             c.range(&f, *a, -20.0, 20.0, "rad (angle)")?;
+            c.range(
+                &f,
+                *a,
+                -wheel_limit,
+                wheel_limit,
+                "rad (angle; ±1.5 rad at the road wheel, the range the AES accepts)",
+            )?;
             if *t <= previous {
                 return Err(c.err(&f, "times must be strictly increasing"));
             }

@@ -131,6 +131,7 @@ fn non_finite_requests_are_harmless() {
         brake_force_n: [f64::NAN, f64::INFINITY, -5.0, f64::NEG_INFINITY],
         intervening: false,
         status: vec![("x".into(), f64::NAN)],
+        unavailable_reason: None,
     });
     let r = run(&sc, &mut c).unwrap();
     assert!(col(&r, "ego.x_m").iter().all(|x| x.is_finite()));
@@ -154,4 +155,24 @@ fn a_scenario_edited_in_code_is_validated_again() {
         Simulation::new(&sc).unwrap_err().field(),
         "targets[0].length_m"
     );
+}
+
+#[test]
+fn the_summary_says_when_and_why_the_controller_could_not_run() {
+    let sc = catalog::scenario("vru-no-threat").unwrap();
+    let mut c = FnController::new("flaky", |t, _i: &ControllerInput| ActuatorRequest {
+        unavailable_reason: (t > 0.495 && t < 0.795).then_some("mu"),
+        ..ActuatorRequest::default()
+    });
+    let r = run(&sc, &mut c).unwrap();
+    assert_eq!(r.summary.aes_unavailable_reason.as_deref(), Some("mu"));
+    let first = r.summary.aes_unavailable_first_s.unwrap();
+    assert!((first - 0.5).abs() < 1e-6, "{first}");
+    // 0.50, 0.51, ..., 0.79 at 100 Hz.
+    assert_eq!(r.summary.aes_unavailable_cycles, 30);
+    // The AES on a catalog scenario always runs.
+    let mut aes = aes_sim::AesController::new(&sc).unwrap();
+    let r = run(&sc, &mut aes).unwrap();
+    assert_eq!(r.summary.aes_unavailable_reason, None);
+    assert_eq!(r.summary.aes_unavailable_cycles, 0);
 }

@@ -221,3 +221,53 @@ fn the_example_in_docs_scenarios_md_parses() {
     assert!((s.tuning.tte_factor - 0.6).abs() < 1e-12);
     assert_eq!(s.targets[0].changes.len(), 1);
 }
+
+#[test]
+fn ranges_the_aes_would_refuse_every_cycle_are_refused_by_the_file() {
+    // Friction in (1.5, 2] used to be accepted here and refused by the core
+    // at every cycle (the AES then stayed in Standby without a word).
+    let doc = BASE.replace(
+        "right_edge_m = -2.0\n",
+        "right_edge_m = -2.0\nfriction_coefficient = 1.6\n",
+    );
+    let e = err(&doc);
+    assert_names(&e, "road.friction_coefficient");
+    assert!(e.to_string().contains("the range the AES accepts"), "{e}");
+    let ok = BASE.replace(
+        "right_edge_m = -2.0\n",
+        "right_edge_m = -2.0\nfriction_coefficient = 1.5\n",
+    );
+    assert!(Scenario::from_toml_str(&ok, "ok.toml").is_ok());
+    // A driver's steering-wheel angle beyond ±1.5 rad at the road wheel.
+    let doc = format!("{BASE}[driver]\nsteering_wheel_angle_rad = 19.0\n");
+    assert_names(&err(&doc), "driver.steering_wheel_angle_rad");
+    let doc = format!("{BASE}[driver]\nsteering_wheel_profile = [[0.0, 0.0], [1.0, -19.0]]\n");
+    assert_names(&err(&doc), "driver.steering_wheel_profile[1]");
+}
+
+#[test]
+fn the_plant_actuators_follow_the_vehicle_unless_the_file_sets_them() {
+    let doc = BASE.replace(
+        "speed_mps = 20.0\n",
+        "speed_mps = 20.0\nvehicle = { preset = \"passenger_car\", steering_delay_s = 0.08, steering_natural_frequency_radps = 9.0, steering_damping_ratio = 0.8, brake_time_constant_s = 0.07 }\n",
+    );
+    let s = Scenario::from_toml_str(&doc, "ok.toml").unwrap();
+    assert_eq!(s.plant.steering_delay_s, 0.08);
+    assert_eq!(s.plant.steering_natural_frequency_radps, Some(9.0));
+    assert_eq!(s.plant.steering_damping_ratio, 0.8);
+    assert_eq!(s.plant.brake_time_constant_s, 0.07);
+    // The file's [plant] wins where it is set.
+    let doc = format!("{doc}[plant]\nsteering_delay_s = 0.1\n");
+    let s = Scenario::from_toml_str(&doc, "ok.toml").unwrap();
+    assert_eq!(s.plant.steering_delay_s, 0.1);
+    assert_eq!(s.plant.steering_natural_frequency_radps, Some(9.0));
+    // The preset: the plant defaults, unchanged.
+    let s = Scenario::from_toml_str(BASE, "ok.toml").unwrap();
+    assert_eq!(s.plant, aes_sim::plant::PlantParams::default());
+    // A bad vehicle actuator field is named.
+    let doc = BASE.replace(
+        "speed_mps = 20.0\n",
+        "speed_mps = 20.0\nvehicle = { preset = \"passenger_car\", steering_delay_s = 0.8 }\n",
+    );
+    assert_names(&err(&doc), "ego.vehicle.steering_delay_s");
+}

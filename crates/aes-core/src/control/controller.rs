@@ -17,8 +17,9 @@
 //! (paper: u = K·e + u_ff; the sideslip and ramp terms are ours).
 //!
 //! **Steering-actuator lag.** The steering actuator follows its command with
-//! a first-order lag, δ̇ = (δ_c − δ)/τ (τ =
-//! [`STEERING_ACTUATOR_TIME_CONSTANT_S`]). The paper's design ignores it; with
+//! a first-order lag, δ̇ = (δ_c − δ)/τ (τ = [`Vehicle::steering_servo_lag_s`]:
+//! `steering_time_constant_s`, or 2ζ/ω_n, the ramp-following lag, for a
+//! second-order servo). The paper's design ignores it; with
 //! τ = 0.1 s its designed poles {−4, −5} become a lightly damped pair
 //! (−3.6 ± 7.5i at 65 km/h, ζ = 0.43) that the actuator's rate limit turns
 //! into a growing oscillation. The command is therefore lag-compensated:
@@ -26,6 +27,17 @@
 //! designed poles plus −1/τ. δ̇_des is evaluated from the error model
 //! (ė = A·e + B·[δ, M_z] + E·[κ, κ̇]) with the **measured** road-wheel angle
 //! δ (`driver_steering_angle_rad`) and this cycle's realised yaw moment.
+//!
+//! **Steering setpoint delay.** A command reaches the servo T_d =
+//! `steering_delay_s` later, so the law acts on the error state predicted T_d
+//! ahead (a model predictor): e(t + T_d) integrated from the measured e(t) by
+//! the error model ė = A·e + B·[δ, M_z] + E·[κ, κ̇] (RK4, steps of at most
+//! 10 ms), with the path's curvature continued as a ramp κ + κ̇·t and the
+//! road-wheel angle moving from the measured one to the previous command
+//! (the commands in flight), the yaw moment held at its feed-forward; the
+//! feed-forward and references use κ(t + T_d). For T_d = 0 nothing changes.
+//! The planner keeps the path's curvature for T_d after t0 (its dead
+//! segment), so the path asks nothing the delayed car cannot do.
 //!
 //! # Saturation and actuator faults
 //! - Steering: the command is clamped to ±`max_road_wheel_angle_rad` and to
@@ -63,10 +75,72 @@ use crate::path::PathSample;
 use crate::tuning::Tuning;
 use crate::vehicle::Vehicle;
 
-/// Time constant τ of the first-order steering actuator lag the controller
-/// compensates, s (the simulator's default EPS position loop). Pending a
-/// `Vehicle` field.
+/// Time constant τ of the first-order steering actuator lag of
+/// [`Vehicle::passenger_car`], s.
+#[deprecated(
+    note = "the controller compensates the vehicle's own steering lag: use Vehicle::steering_servo_lag_s"
+)]
 pub const STEERING_ACTUATOR_TIME_CONSTANT_S: f64 = 0.1;
+
+/// Longest RK4 step of the delay predictor, s.
+const PREDICTION_STEP_S: f64 = 0.01;
+/// Most RK4 steps of the delay predictor (0.5 s of validated delay / 10 ms).
+const PREDICTION_MAX_STEPS: u32 = 50;
+
+/// Error state predicted `horizon_s` ahead by the error model (see the
+/// module docs): the curvature continued as κ + κ̇·t, the road-wheel angle
+/// moving linearly from `delta_now` to `delta_then`, the yaw moment held.
+fn predict_errors(
+    model: &super::model::ErrorModel,
+    errors: [f64; 4],
+    curvature: [f64; 2],
+    delta_now: f64,
+    delta_then: f64,
+    yaw_moment_nm: f64,
+    horizon_s: f64,
+) -> [f64; 4] {
+    if !(horizon_s > 0.0) {
+        return errors;
+    }
+    let mut steps: u32 = 1;
+    while f64::from(steps) * PREDICTION_STEP_S < horizon_s && steps < PREDICTION_MAX_STEPS {
+        steps = steps.saturating_add(1);
+    }
+    let h = horizon_s / f64::from(steps);
+    let [kappa, kappa_dot] = curvature;
+    let f = |t: f64, e: [f64; 4]| {
+        let w = t / horizon_s;
+        model.derivative(
+            e,
+            [delta_now + (delta_then - delta_now) * w, yaw_moment_nm],
+            [kappa + kappa_dot * t, kappa_dot],
+        )
+    };
+    let axpy = |e: [f64; 4], k: [f64; 4], c: f64| {
+        [
+            e[0] + c * k[0],
+            e[1] + c * k[1],
+            e[2] + c * k[2],
+            e[3] + c * k[3],
+        ]
+    };
+    let mut e = errors;
+    for i in 0..steps {
+        let t = f64::from(i) * h;
+        let k1 = f(t, e);
+        let k2 = f(t + 0.5 * h, axpy(e, k1, 0.5 * h));
+        let k3 = f(t + 0.5 * h, axpy(e, k2, 0.5 * h));
+        let k4 = f(t + h, axpy(e, k3, h));
+        for j in 0..4 {
+            if let (Some(x), Some(a), Some(b), Some(c), Some(d)) =
+                (e.get_mut(j), k1.get(j), k2.get(j), k3.get(j), k4.get(j))
+            {
+                *x += h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
+            }
+        }
+    }
+    e
+}
 
 /// Configuration of the motion controller (immutable after
 /// [`MotionController::try_new`]).
@@ -305,18 +379,40 @@ impl MotionController {
         };
         let u = input.speed_mps;
         let u_g = u.max(self.tuning.min_speed_mps);
-        let kappa = errors.path_curvature_per_m;
         let kappa_dot = errors.path_curvature_rate_per_m_s;
-        let ff = feedforward(v, u, kappa, mode, input.driver_steering_angle_rad)?;
-        let ramp = ramp_feedforward(v, u_g, mode)?;
-        let beta = steady_state_sideslip_rad(v, u, kappa, ff.1);
-        let k = self.gains(u, mode)?;
-        let e_raw = [
+        let e_measured = [
             errors.lateral_error_m,
             errors.lateral_error_rate_mps,
             errors.heading_error_rad,
             errors.heading_error_rate_radps,
         ];
+        // Setpoint delay: act on the error state T_d ahead (module docs).
+        let delay = match mode {
+            ControlMode::Steering | ControlMode::Combined => v.steering_delay_s,
+            ControlMode::Braking => 0.0,
+        };
+        let (kappa, e_raw) = if delay > 0.0 {
+            let kappa_now = errors.path_curvature_per_m;
+            let measured = finite_or(input.driver_steering_angle_rad, previous);
+            let ff_now = feedforward(v, u, kappa_now, mode, measured)?;
+            let em = error_model(v, u_g)?;
+            let predicted = predict_errors(
+                &em,
+                e_measured,
+                [kappa_now, kappa_dot],
+                measured,
+                previous,
+                ff_now.1,
+                delay,
+            );
+            (kappa_now + kappa_dot * delay, predicted)
+        } else {
+            (errors.path_curvature_per_m, e_measured)
+        };
+        let ff = feedforward(v, u, kappa, mode, input.driver_steering_angle_rad)?;
+        let ramp = ramp_feedforward(v, u_g, mode)?;
+        let beta = steady_state_sideslip_rad(v, u, kappa, ff.1);
+        let k = self.gains(u, mode)?;
         // Reference of the errors: the steady sideslip plus the ramp terms.
         let e_ref = [
             0.0,
@@ -343,8 +439,7 @@ impl MotionController {
         let shortfall = match mode {
             ControlMode::Combined => {
                 let measured = finite_or(input.driver_steering_angle_rad, previous);
-                let window =
-                    v.max_road_wheel_rate_radps * STEERING_ACTUATOR_TIME_CONSTANT_S.max(dt);
+                let window = v.max_road_wheel_rate_radps * v.steering_servo_lag_s().max(dt);
                 let max = v.max_road_wheel_angle_rad;
                 let reachable = clamp(
                     clamp(delta_des, measured - window, measured + window),
@@ -392,7 +487,7 @@ impl MotionController {
                 ];
                 let delta_ss_slope = v.wheelbase_m() + v.understeer_gradient_rad_per_mps2() * u * u;
                 let delta_des_dot = dot(&k_delta, &de_dot) + delta_ss_slope * kappa_dot;
-                let tau = STEERING_ACTUATOR_TIME_CONSTANT_S;
+                let tau = v.steering_servo_lag_s();
                 let delta_raw = delta_des + tau * delta_des_dot;
                 let max = v.max_road_wheel_angle_rad;
                 // The actuator moves at (δ_c − δ)/τ: keep that within its rate.

@@ -323,11 +323,24 @@ pub fn plan_paths(
     if v1 < tuning.min_speed_mps {
         return Ok(());
     }
-    let t1 = if input.scenario.pre_braking() {
+    // t0→t1: the pre-braking segment, and at least the steering setpoint
+    // delay T_d when the path steers (the dead segment): a command issued at t0 reaches the servo
+    // at t0 + T_d, so the path keeps the curvature the car already has until
+    // then (with pre-braking over a longer t1 the same speed v1 is reached
+    // with less deceleration than the capability's). The path, its t8 and
+    // the time to evade thus contain the delay (docs/paper-notes.md, "The
+    // self-model of the actuators").
+    let prebrake_s = if input.scenario.pre_braking() {
         tuning.prebrake_time_s
     } else {
         0.0
     };
+    let dead_s = if input.scenario.steering() {
+        vehicle.steering_delay_s
+    } else {
+        0.0
+    };
+    let t1 = prebrake_s.max(dead_s);
     let rate = cap.max_curvature_rate_per_m_s;
     let rho0 = input.yaw_rate_radps / v0;
     let step = clamp(v0 * rho0 / v1 - rho0, -rate * t1, rate * t1);

@@ -10,7 +10,6 @@
 pub mod invariants;
 
 use aes_core::aes::{Aes, AesConfig, EgoState, Faults, StepInput, StepOutput};
-use aes_core::control::controller::STEERING_ACTUATOR_TIME_CONSTANT_S;
 use aes_core::control::ControlMode;
 use aes_core::drivable::DrivableSpace;
 use aes_core::state_machine::AesState;
@@ -217,7 +216,7 @@ impl Sim {
         } else {
             self.driver_angle_rad
         };
-        let tau = STEERING_ACTUATOR_TIME_CONSTANT_S;
+        let tau = v.steering_servo_lag_s();
         let rate = ((target - self.wheel_angle_rad) / tau)
             .clamp(-v.max_road_wheel_rate_radps, v.max_road_wheel_rate_radps);
         self.wheel_angle_rad += rate * dt;

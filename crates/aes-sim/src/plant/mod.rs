@@ -141,7 +141,49 @@ impl Default for PlantParams {
     }
 }
 
+/// The `[plant]` fields that follow the vehicle's actuator dynamics unless
+/// a scenario sets them.
+pub const VEHICLE_ACTUATOR_FIELDS: [&str; 5] = [
+    "steering_time_constant_s",
+    "steering_delay_s",
+    "steering_natural_frequency_radps",
+    "steering_damping_ratio",
+    "brake_time_constant_s",
+];
+
 impl PlantParams {
+    /// Takes the steering and brake actuator dynamics from `vehicle` (the
+    /// AES's self-model of the car), except the fields for which `overridden`
+    /// is true (a scenario's `[plant]` setting them on purpose, e.g. the
+    /// lane-change car whose AES assumes the paper's 0.1 s lag while the
+    /// plant has the identified steering system). A vehicle with
+    /// `steering_natural_frequency_radps` = 0 has the first-order servo.
+    /// For [`Vehicle::passenger_car`] the defaults do not change.
+    pub fn follow_vehicle_actuators(
+        &mut self,
+        vehicle: &Vehicle,
+        overridden: impl Fn(&str) -> bool,
+    ) {
+        let [tau, delay, wn, zeta, brake] = VEHICLE_ACTUATOR_FIELDS;
+        if !overridden(tau) {
+            self.steering_time_constant_s = vehicle.steering_time_constant_s;
+        }
+        if !overridden(delay) {
+            self.steering_delay_s = vehicle.steering_delay_s;
+        }
+        if !overridden(wn) {
+            self.steering_natural_frequency_radps = vehicle
+                .has_second_order_steering_servo()
+                .then_some(vehicle.steering_natural_frequency_radps);
+        }
+        if !overridden(zeta) {
+            self.steering_damping_ratio = vehicle.steering_damping_ratio;
+        }
+        if !overridden(brake) {
+            self.brake_time_constant_s = vehicle.brake_time_constant_s;
+        }
+    }
+
     /// Checks every field (the tyre shape factors are checked again, with
     /// their peak, when the tyre is built).
     ///
