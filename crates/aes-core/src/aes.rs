@@ -848,11 +848,12 @@ impl Aes {
                 events.feasible_path = feasible;
                 // The planner's dead segment (the steering setpoint delay)
                 // counts in full in the time to evade.
-                let dead_s = if scenario_for(plan_mode, self.config.tuning.use_prebraking).steering() {
-                    self.config.vehicle.steering_delay_s
-                } else {
-                    0.0
-                };
+                let dead_s =
+                    if scenario_for(plan_mode, self.config.tuning.use_prebraking).steering() {
+                        self.config.vehicle.steering_delay_s
+                    } else {
+                        0.0
+                    };
                 out.tte_s = self
                     .selected
                     .and_then(|i| self.path_set.paths().get(i))

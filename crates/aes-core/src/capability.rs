@@ -671,7 +671,8 @@ pub fn differential_braking_curvature_per_m(
 #[must_use]
 pub fn steering_curvature_rate_per_m_s(vehicle: &Vehicle, speed_mps: f64) -> f64 {
     abs(vehicle.max_road_wheel_rate_radps)
-        / (vehicle.steering_servo_rate_overshoot() * steady_state_steering_gain_m(vehicle, speed_mps))
+        / (vehicle.steering_servo_rate_overshoot()
+            * steady_state_steering_gain_m(vehicle, speed_mps))
 }
 
 /// ρ̇_max of a scenario, 1/(m·s) (> 0 for a validated tuning).

@@ -495,7 +495,13 @@ mod tests {
     fn rate_overshoot_is_the_peak_of_the_compensated_ramp_response() {
         let mut v = Vehicle::passenger_car();
         assert_eq!(v.steering_servo_rate_overshoot(), 1.0);
-        for (wn, z) in [(8.0, 0.7), (12.0, 0.4), (10.0, 1.0), (15.0, 1.8), (9.0, 0.999_999)] {
+        for (wn, z) in [
+            (8.0, 0.7),
+            (12.0, 0.4),
+            (10.0, 1.0),
+            (15.0, 1.8),
+            (9.0, 0.999_999),
+        ] {
             v.steering_natural_frequency_radps = wn;
             v.steering_damping_ratio = z;
             // Simulate the servo on the compensated ramp request r + τ_eq·ṙ.

@@ -19,6 +19,12 @@ impl Controller for NoIntervention {
     }
 }
 
+/// Fraction of the friction bound μ·g the AEB counts on when the ABS
+/// modulates: the ABS holds the tyres near, not at, their peak slip. The
+/// simulator's ABS gives 0.92 of μ·g on μ = 0.3 (mean deceleration while
+/// braking to a stop from 10 m/s, `tests/aeb.rs`); 0.9 keeps a small reserve.
+pub const ABS_EFFICIENCY: f64 = 0.9;
+
 /// Horizon of the AEB's time-to-collision search, s.
 pub const AEB_TTC_HORIZON_S: f64 = 10.0;
 
@@ -30,21 +36,25 @@ pub const AEB_TTC_HORIZON_S: f64 = 10.0;
 ///   ego occupies x ∈ [rear bumper, front bumper], |y| ≤ w/2 + lateral
 ///   margin. TTC is the first t ≥ 0 at which the x- and y-extents overlap at
 ///   the same time (two 1-D interval intersections, exact for these boxes).
-/// - **Achievable deceleration** a = min(a_req, μ·g, a_brakes): the request,
+/// - **Request** a_r = min(a_req, μ·g, a_brakes): the configured request,
 ///   the friction bound of the road's (ideally estimated) μ with ideal
 ///   load-proportional distribution, and the largest deceleration at which
 ///   the per-wheel brake force limit is not exceeded on the front wheels
-///   (m·a·(g·b + a·h)/(2·g·l) ≤ F_max, the root of that quadratic).
+///   (m·a·(g·b + a·h)/(2·g·l) ≤ F_max, the root of that quadratic). Asking
+///   for more than μ·g only makes the ABS cycle harder.
+/// - **Achievable deceleration** a = min(a_req, η·μ·g, a_brakes) with the ABS
+///   efficiency η = [`ABS_EFFICIENCY`].
 /// - **Trigger at the last moment**: TTC ≤ d_stop(v, a, t_a)/v + t_margin,
 ///   d_stop the exact stopping distance of the request's linear ramp (the
 ///   achievable a is reached after t_a = t_ramp·a/a_req, then held):
 ///   v·t_a − a·t_a²/6 + (v − a·t_a/2)²/(2a) when the car is still moving at
 ///   t_a, else (2/3)·v·√(2·v·t_a/a) (it stops within the ramp). For a
 ///   standing obstacle TTC·v is the gap, so the trigger is "the gap is the
-///   stopping distance plus v·t_margin" (t_margin covers the brake lag and
-///   the ABS's loss against μ·g). Latched until the end of the run.
-/// - **Deceleration request** a_req(t) = a_req·min(1, (t − t_trigger)/t_ramp)
-///   (jerk-limited build-up; the ABS caps the wheels beyond μ), distributed over the wheels in proportion to
+///   stopping distance plus v·t_margin". The brake actuator's first-order
+///   lag τ_b (`Vehicle::brake_time_constant_s`) delays the ramp by τ_b: v·τ_b
+///   more. Latched until the end of the run.
+/// - **Deceleration request** min(a_r, a_req·(t − t_trigger)/t_ramp)
+///   (jerk-limited build-up at the configured jerk), distributed over the wheels in proportion to
 ///   their quasi-static loads at a_req (ideal electronic brake-force
 ///   distribution: F_axle,f = m·a_req·(g·b + a_req·h)/(g·l), half per
 ///   wheel), each clipped to the vehicle's per-wheel limit.
@@ -112,13 +122,25 @@ impl AebBaseline {
         }
     }
 
-    /// Deceleration the AEB can achieve on friction `mu`, m/s²:
+    /// Deceleration the AEB requests on friction `mu`, m/s²:
     /// min(a_req, μ·g, [`Self::brake_limited_deceleration_mps2`]) (0 for a
     /// non-positive or non-finite μ).
     #[must_use]
+    pub fn requested_deceleration_mps2(&self, mu: f64) -> f64 {
+        self.limited_deceleration_mps2(mu, 1.0)
+    }
+
+    /// Deceleration the AEB can count on on friction `mu`, m/s²:
+    /// min(a_req, η·μ·g, [`Self::brake_limited_deceleration_mps2`]), η =
+    /// [`ABS_EFFICIENCY`] (0 for a non-positive or non-finite μ).
+    #[must_use]
     pub fn achievable_deceleration_mps2(&self, mu: f64) -> f64 {
+        self.limited_deceleration_mps2(mu, ABS_EFFICIENCY)
+    }
+
+    fn limited_deceleration_mps2(&self, mu: f64, efficiency: f64) -> f64 {
         let friction = if mu.is_finite() && mu > 0.0 {
-            mu * GRAVITY_MPS2
+            efficiency * mu * GRAVITY_MPS2
         } else {
             0.0
         };
@@ -129,8 +151,8 @@ impl AebBaseline {
     }
 
     /// Distance to stand still from `speed_mps` with the request's ramp and
-    /// the achievable deceleration `decel_mps2`, m (see the type docs);
-    /// infinite when nothing can be achieved.
+    /// the achievable deceleration `decel_mps2`, plus v·τ_b for the brake
+    /// lag, m (see the type docs); infinite when nothing can be achieved.
     #[must_use]
     pub fn stopping_distance_m(&self, speed_mps: f64, decel_mps2: f64) -> f64 {
         let v = if speed_mps > 0.0 { speed_mps } else { 0.0 };
@@ -147,7 +169,8 @@ impl AebBaseline {
             0.0
         };
         let v_a = v - 0.5 * a * t_a;
-        if v_a > 0.0 {
+        let lag = v * self.vehicle.brake_time_constant_s;
+        lag + if v_a > 0.0 {
             v * t_a - a * t_a * t_a / 6.0 + v_a * v_a / (2.0 * a)
         } else {
             // Stops during the ramp: v(t) = v − a·t²/(2·t_a).
@@ -252,12 +275,10 @@ impl Controller for AebBaseline {
             None => 0.0,
             Some(t0) => {
                 let ramp = self.config.ramp_time_s;
-                let f = if ramp > 0.0 {
-                    ((t_s - t0) / ramp).min(1.0)
-                } else {
-                    1.0
-                };
-                self.config.deceleration_mps2 * f
+                let f = if ramp > 0.0 { (t_s - t0) / ramp } else { 1.0 };
+                // The configured jerk a_req/t_ramp, up to the request.
+                (self.config.deceleration_mps2 * f)
+                    .min(self.requested_deceleration_mps2(input.road.friction_coefficient))
             }
         };
         ActuatorRequest {
@@ -357,7 +378,9 @@ mod tests {
             "{a_b} {f:?}"
         );
         assert!(a_b > 10.0 && a_b < 11.0, "{a_b}");
-        assert!((aeb.achievable_deceleration_mps2(0.5) - 0.5 * GRAVITY_MPS2).abs() < 1e-12);
+        assert!((aeb.requested_deceleration_mps2(0.5) - 0.5 * GRAVITY_MPS2).abs() < 1e-12);
+        let counted = ABS_EFFICIENCY * 0.5 * GRAVITY_MPS2;
+        assert!((aeb.achievable_deceleration_mps2(0.5) - counted).abs() < 1e-12);
         assert_eq!(aeb.achievable_deceleration_mps2(2.0), a_b);
         assert_eq!(aeb.achievable_deceleration_mps2(f64::NAN), 0.0);
         // Against a numerical integration of the ramped stop.
@@ -371,7 +394,7 @@ mod tests {
                 u -= d * dt;
                 t += dt;
             }
-            let d = aeb.stopping_distance_m(speed, a);
+            let d = aeb.stopping_distance_m(speed, a) - speed * v.brake_time_constant_s;
             assert!((d - x).abs() < 1e-3 * (1.0 + x), "{speed} {mu}: {d} vs {x}");
         }
     }

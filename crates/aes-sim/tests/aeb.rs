@@ -12,6 +12,7 @@
 use aes_core::geometry::Obb;
 use aes_sim::geometry::obb_intersects;
 use aes_sim::scenario::Scenario;
+use aes_sim::controllers::ABS_EFFICIENCY;
 use aes_sim::{catalog, run, AebBaseline, NoIntervention};
 
 mod common;
@@ -130,14 +131,16 @@ d_m = -2.6
 
 /// A standing object in the lane on a straight road, at `speed` on friction
 /// `mu`; seen from `seen_gap_m` ahead of the front bumper (None: from the
-/// start, 150 m away, so the AEB's own trigger decides).
+/// start, far away, so the AEB's own trigger decides).
 fn standing_object(speed: f64, mu: f64, seen_gap_m: Option<f64>) -> Scenario {
     let front = aes_core::Vehicle::passenger_car().cog_to_front_bumper_m();
     let hidden = seen_gap_m.map_or(String::new(), |g| {
         format!("hidden_until = {{ ego_gap_m = {g} }}\n")
     });
-    // 150 m from the bumper, or 10 m beyond the point where it is seen.
-    let gap = seen_gap_m.map_or(150.0, |g| g + 10.0);
+    // Far beyond any stop (1.5 x the friction bound + 50 m) from the bumper,
+    // or 10 m beyond the point where it is seen.
+    let far = 1.5 * speed * speed / (2.0 * mu * 9.80665) + 50.0;
+    let gap = seen_gap_m.map_or(far, |g| g + 10.0);
     let doc = format!(
         r#"name = "aeb-family"
 duration_s = {duration}
@@ -146,7 +149,7 @@ left_edge_m = 5.25
 right_edge_m = -1.75
 friction_coefficient = {mu}
 [sensor]
-range_m = 200.0
+range_m = 1000.0
 [ego]
 speed_mps = {speed}
 [[targets]]
@@ -168,7 +171,7 @@ fn aeb_brakes_at_the_last_moment_its_achievable_deceleration_allows() {
     // Family: speeds x friction. Seen from far, the AEB must stop in front
     // of the object (physics allows it on every road) and not much earlier
     // than it must: the gap left is at most what the trigger margin and the
-    // ABS leave (v·t_margin plus 2 m), and it waits beyond the first sight.
+    // ABS reserve leave, plus 2 m.
     // Seen just beyond its own stopping distance (1.25 × the ideal ramped stop
     // at min(11, μ·g)) it still stops; seen at 0.8 × the pure friction bound
     // v²/(2μg) no brake can stop, and the impact speed is at least the
@@ -186,9 +189,12 @@ fn aeb_brakes_at_the_last_moment_its_achievable_deceleration_allows() {
                 "v {speed} mu {mu}: {:?}",
                 r.summary.first_collision
             );
+            // Not earlier than the margin, the ABS reserve (it counts on
+            // η·μ·g: v²/(2μg)·(1/η − 1) more than the friction bound) and 2 m.
             let left = r.summary.min_target_distance_m;
+            let reserve = speed * speed / (2.0 * mu * g) * (1.0 / ABS_EFFICIENCY - 1.0);
             assert!(
-                left < speed * margin + 2.0,
+                left < speed * margin + reserve + 2.0,
                 "v {speed} mu {mu}: stops {left} m short (too early)"
             );
             assert_eq!(r.summary.final_speed_mps, 0.0);
