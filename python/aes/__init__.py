@@ -63,6 +63,22 @@ from aes._core import (
 from aes._core import Scenario, SimulationRun, run_scenario, scenario_catalog
 from aes.simulation import SimulationResult, load_scenario, scenarios, simulate
 
+
+def _scenario_from_openscenario(path, parameters=None):  # type: ignore[no-untyped-def]
+    """A scenario from an ASAM OpenSCENARIO XML base scenario (``.xosc``,
+    with its catalogs and OpenDRIVE road; ``docs/ncap.md``).
+
+    ``parameters`` (name -> value) replace the file's declared parameter
+    values. Raises :class:`aes.openscenario.OpenScenarioError` (a
+    ``ValueError``) naming the file, line and element or parameter for
+    anything outside the supported subset."""
+    from aes.openscenario import import_scenario
+
+    return import_scenario(path, parameters).scenario()
+
+
+Scenario.from_openscenario = staticmethod(_scenario_from_openscenario)  # type: ignore[attr-defined]
+
 __all__ = [
     "Aes",
     "Capabilities",

@@ -7,7 +7,7 @@ positive yaw to the left). Refused inputs raise :class:`InputError` (a
 """
 
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from typing import Any, ClassVar, Literal, final
 
 import numpy as np
@@ -1290,6 +1290,13 @@ class Scenario:
     @staticmethod
     def from_toml_str(text: str, *, file: str = "<string>") -> Scenario:
         """Parses a scenario document; ``file`` names it in errors."""
+    @staticmethod
+    def from_openscenario(path: _PathArg, parameters: Mapping[str, object] | None = None) -> Scenario:
+        """Imports an ASAM OpenSCENARIO XML base scenario (``docs/ncap.md``);
+        ``parameters`` replace its declared values. Refusals raise
+        ``aes.openscenario.OpenScenarioError`` (a ValueError) naming the
+        file, line and element or parameter. (Defined by the ``aes``
+        package, in Python.)"""
     def with_mode(self, mode: _Mode) -> Scenario:
         """The same scenario with another control mode; its ``toml`` has the
         top-level ``control_mode`` replaced (comments kept)."""

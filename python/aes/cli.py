@@ -55,6 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_plan_parser(subparsers)
     _add_simulate_parser(subparsers)
     _add_scenarios_parser(subparsers)
+    _add_ncap_parser(subparsers)
     return parser
 
 
@@ -268,8 +269,16 @@ def _add_simulate_parser(subparsers: Any) -> None:
         "scenario",
         nargs="?",
         default=DEFAULT_SCENARIO,
-        metavar="NAME|FILE.toml",
-        help=f"a catalog scenario (see 'aes scenarios') or a scenario file (default {DEFAULT_SCENARIO})",
+        metavar="NAME|FILE.toml|FILE.xosc",
+        help=f"a catalog scenario (see 'aes scenarios'), a scenario file or an ASAM OpenSCENARIO base "
+        f"scenario (default {DEFAULT_SCENARIO})",
+    )
+    p.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="set a parameter of a .xosc scenario (repeatable), e.g. --param Ego_speed_kph=40",
     )
     p.add_argument("--mode", choices=MODES, help="override the scenario's control mode")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
@@ -302,7 +311,12 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     from aes.simulation import load_scenario, simulate, simulate_modes
 
     try:
-        scenario = load_scenario(args.scenario)
+        if str(args.scenario).lower().endswith(".xosc"):
+            scenario = aes.Scenario.from_openscenario(args.scenario, _parse_params(args.param))  # type: ignore[attr-defined]
+        elif args.param:
+            raise _UsageError("aes simulate", "--param applies to .xosc scenarios only")
+        else:
+            scenario = load_scenario(args.scenario)
     except aes.InputError as err:
         if getattr(err, "field", None) != "scenario":
             raise
@@ -337,6 +351,16 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     else:
         _print_simulation(metrics)
     return 0
+
+
+def _parse_params(items: list[str]) -> dict[str, str]:
+    params: dict[str, str] = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise _UsageError("aes simulate", f"--param: expected NAME=VALUE, got {item!r}")
+        params[name.strip()] = value.strip()
+    return params
 
 
 def _fmt(value: float | None, unit: str, digits: int = 3) -> str:
@@ -432,6 +456,74 @@ def _cmd_scenarios(args: argparse.Namespace) -> int:
         mark = "*" if name == DEFAULT_SCENARIO else " "
         print(f"{mark} {name:<{width}}  {description}")
     print("(* default of 'aes simulate')")
+    return 0
+
+
+# ---------------------------------------------------------------- aes ncap
+
+
+def _add_ncap_parser(subparsers: Any) -> None:
+    p = subparsers.add_parser(
+        "ncap",
+        help="run the Euro NCAP test matrix (ASAM OpenSCENARIO) with the AES and the AEB-only baseline",
+        description="Run every test point of the Euro NCAP scenarios the closed loop can express (from the "
+        "shipped OpenSCENARIO files, MPL-2.0), with the AES system and the AEB-only car, graded by the "
+        "protocol's rule (docs/ncap.md). Scenarios it cannot express are listed with the reason.",
+    )
+    p.add_argument("--protocol", choices=("2026", "2023"), default="2026", help="protocol (default 2026)")
+    p.add_argument(
+        "--range",
+        choices=("standard", "extended"),
+        default="standard",
+        help="the protocol's standard or extended test range (2026; default standard)",
+    )
+    p.add_argument("--scenario", nargs="+", metavar="ID", help="only these scenarios (e.g. CPLA CCRs)")
+    p.add_argument("--json", action="store_true", help="print one JSON document instead of tables")
+    p.add_argument("--out", metavar="DIR", help="write results.json and results.csv (and grids.png) to DIR")
+    p.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
+    p.set_defaults(func=_cmd_ncap)
+
+
+def _progress(i: int, n: int, label: str) -> None:
+    width = 28
+    filled = width * i // max(n, 1)
+    end = "\n" if i >= n else ""
+    print(f"\r[{'#' * filled}{'.' * (width - filled)}] {i}/{n} {label[:60]:<60}", end=end, file=sys.stderr, flush=True)
+
+
+def _cmd_ncap(args: argparse.Namespace) -> int:
+    from aes.openscenario import ncap
+
+    try:
+        plan = ncap.plan(args.protocol, args.scenario, range_name=args.range)
+    except ValueError as err:
+        message = str(err)
+        if message.startswith(("scenario:", "range:")):
+            raise _UsageError("aes ncap", message) from None
+        raise
+    results = ncap.run(plan, progress=None if args.no_progress or args.json else _progress)
+    document = {
+        "protocol": args.protocol,
+        "range": args.range,
+        "results": [r.to_dict() for r in results],
+        "summary": ncap.summary(results),
+        "unsupported": [
+            {"scenario": s.scenario_id, "points": len(s.points), "file": os.path.relpath(s.variation_file, ncap.DATA_DIR), "reason": s.reason}
+            for s in plan.unsupported
+        ],
+    }
+    if args.out:
+        from aes.openscenario.report import write_outputs
+
+        write_outputs(args.out, document)
+    if args.json:
+        print(json.dumps(document, allow_nan=False))
+        return 0
+    from aes.openscenario.report import text_report
+
+    print(text_report(document))
+    if args.out:
+        print(f"results written to {args.out}")
     return 0
 
 
