@@ -185,8 +185,12 @@ def test_ego_takes_the_catalog_cars_box_and_the_protocols_lane() -> None:
     assert (sc.vehicle.length_m, sc.vehicle.width_m) == (4.358, 1.815)
     assert sc.vehicle.cog_to_front_bumper_m == pytest.approx(sc.vehicle.cog_to_front_axle_m + (EGO_FRONT_FROM_REF_M - 2.67))
     assert sc.road["lane_width_m"] == 3.5
-    assert sc.road["left_edge_m"] == 28.0 and sc.road["right_edge_m"] == -28.0
     assert imp.document["ego"]["lateral_offset_m"] == -14.0  # centre of lane -1 (28 m wide)
+    # The open 56 m test surface, cut to the 30 m band the AES's drivable space holds.
+    assert sc.road["left_edge_m"] == 1.0 and sc.road["right_edge_m"] == -28.0
+    r = aes.simulate(sc, baseline=False)
+    assert "status.aes.adapter_no_drivable_space" not in r.series or not r.series["status.aes.adapter_no_drivable_space"].any()
+    assert "status.aes.state" in r.series
 
 
 def test_scenario_from_openscenario_is_the_import() -> None:

@@ -105,3 +105,18 @@ def test_cli_simulate_xosc_with_params(capsys) -> None:  # type: ignore[no-untyp
     assert "parameter 'Ego_initTimeHeadway' = 3.0 violates" in capsys.readouterr().err
     assert main(["simulate", "vru-crossing", "--param", "a=1", "--no-plot"]) == 2
     assert "--param applies to .xosc" in capsys.readouterr().err
+
+
+def test_in_lane_option_limits_the_steering_tests_to_the_lane() -> None:
+    p = ncap.plan("2026", ["CCRs"])
+    pt = next(x for x in p.supported[0].points if x.parameters["Ego_speed_kph"] == "50" and x.parameters["ImpactLocation"] == "100")
+    free = ncap.run_point("CCRs", pt, steering=True)
+    lane = ncap.run_point("CCRs", pt, steering=True, in_lane_tolerance_m=0.3)
+    assert free.aes["lane_departure_m"] is None
+    assert lane.aes["lane_departure_m"] is not None
+    # Within the band the car's body never leaves it by more than the path-tracking error.
+    assert lane.aes["lane_departure_m"] <= 0.1
+    # The AEB-only car brakes in its lane either way.
+    assert lane.aeb["collision"] == free.aeb["collision"]
+    with pytest.raises(ValueError, match="in_lane_tolerance_m"):
+        ncap.run_point("CCRs", pt, steering=True, in_lane_tolerance_m=-1.0)

@@ -200,12 +200,31 @@ def _outcome(collision: bool, impact_mps: float | None, min_distance: float | No
     }
 
 
-def run_point(scenario_id: str, point: TestPoint, *, steering: bool) -> PointResult:
-    """Runs one test point with the AES system and the AEB-only baseline."""
+#: The nominal lane of the in-lane steering option, m.
+IN_LANE_WIDTH_M = 3.5
+
+
+def run_point(scenario_id: str, point: TestPoint, *, steering: bool, in_lane_tolerance_m: float | None = None) -> PointResult:
+    """Runs one test point with the AES system and the AEB-only baseline.
+
+    With ``in_lane_tolerance_m`` (steering tests only) the drivable space is
+    the ego's 3.5 m lane widened by the tolerance on each side, and
+    ``lane_departure_m`` reports how far the car's body left that band."""
+    from aes._core import Scenario
     from aes.simulation import simulate
 
     imp = import_scenario(point.scenario_file, point.parameters)
-    result = simulate(imp.scenario())
+    if in_lane_tolerance_m is not None and steering:
+        if not (0.0 <= in_lane_tolerance_m <= 3.5):
+            raise ValueError(f"in_lane_tolerance_m: expected a value in [0, 3.5] m, got {in_lane_tolerance_m!r}")
+        centre = imp.document["ego"]["lateral_offset_m"]
+        half = 0.5 * IN_LANE_WIDTH_M + in_lane_tolerance_m
+        imp.document["road"]["left_edge_m"] = centre + half
+        imp.document["road"]["right_edge_m"] = centre - half
+        scenario = Scenario.from_toml_str(imp.toml(), file=imp.path)
+    else:
+        scenario = imp.scenario()
+    result = simulate(scenario)
     m = result.metrics()
     test_kph = float(imp.parameters.get("Ego_speed_kph", result.scenario.ego_speed_mps * 3.6))
     lane_center = imp.document["ego"]["lateral_offset_m"]
@@ -214,6 +233,7 @@ def run_point(scenario_id: str, point: TestPoint, *, steering: bool) -> PointRes
         "activation_time_s": m["activation_time_s"],
         "max_lateral_displacement_m": float(max(abs(float(d.max()) - lane_center), abs(float(d.min()) - lane_center))),
         "max_deceleration_mps2": m["max_deceleration_mps2"],
+        "lane_departure_m": m["max_road_departure_m"] if in_lane_tolerance_m is not None and steering else None,
     }
     aes = _outcome(m["collision"], m["impact_speed_mps"], m["min_distance_m"], _intervention(m, "aes"), test_kph, steering, aes_extra)
     base = result.baseline
@@ -224,14 +244,15 @@ def run_point(scenario_id: str, point: TestPoint, *, steering: bool) -> PointRes
     return PointResult(scenario_id, dict(point.parameters), aes, aeb, steering)
 
 
-def run(p: Plan, progress: Callable[[int, int, str], None] | None = None) -> list[PointResult]:
+def run(p: Plan, progress: Callable[[int, int, str], None] | None = None, *,
+        in_lane_tolerance_m: float | None = None) -> list[PointResult]:
     """Runs every point of the supported scenarios of plan ``p``."""
     todo = [(s, pt) for s in p.supported for pt in s.points]
     results = []
     for i, (s, pt) in enumerate(todo):
         if progress is not None:
             progress(i, len(todo), f"{s.scenario_id} {short_label(pt.parameters)}")
-        results.append(run_point(s.scenario_id, pt, steering=s.steering))
+        results.append(run_point(s.scenario_id, pt, steering=s.steering, in_lane_tolerance_m=in_lane_tolerance_m))
     if progress is not None:
         progress(len(todo), len(todo), "done")
     return results

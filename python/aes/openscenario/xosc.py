@@ -96,6 +96,10 @@ _CATALOG_KINDS = {
     "ControllerCatalog",
 }
 
+#: Half width of the band of an open test surface given to the simulator, m
+#: (the core's drivable space holds 64 strips of 0.5 m = 32 m).
+MAX_DRIVABLE_HALF_WIDTH_M = 15.0
+
 #: OpenSCENARIO categories -> our target kinds.
 _KIND_OF_CATEGORY = {
     "pedestrian": "pedestrian",
@@ -879,6 +883,16 @@ class _Importer:
         if abs(ego.heading) > 1e-9:
             raise OpenScenarioError("the ego must start along its lane (heading 0)", path=self.path)
         left, right = self.road.drivable_edges_t(ego.s)
+        if left - right > 2 * MAX_DRIVABLE_HALF_WIDTH_M:
+            # An open test surface wider than the AES's drivable space holds
+            # (aes_core: 64 strips of 0.5 m): a band centred on the ego.
+            left = min(left, ego.t + MAX_DRIVABLE_HALF_WIDTH_M)
+            right = max(right, ego.t - MAX_DRIVABLE_HALF_WIDTH_M)
+            self.notes.append(
+                f"drivable space: the road is {self.road.drivable_edges_t(ego.s)[0] - self.road.drivable_edges_t(ego.s)[1]:g} m "
+                f"wide; limited to {MAX_DRIVABLE_HALF_WIDTH_M:g} m either side of the ego's start (the AES's drivable space is "
+                "at most 32 m wide)"
+            )
         lane_w = abs(self.road.lane_bounds_t(ego.lane or -1, ego.s)[1] - self.road.lane_bounds_t(ego.lane or -1, ego.s)[0])
         if not 1.0 <= lane_w <= 10.0:
             self.notes.append(f"the ego's lane is {lane_w:g} m wide (an unmarked test surface): the controller is told 3.5 m")
