@@ -18,6 +18,7 @@
 //! | §IV-F State control                 | [`state_machine`] |
 //! | §IV-G Motion control                | [`control`]       |
 //! | all blocks, one cycle               | [`aes`] ([`aes::Aes::step`]) |
+//! | the word of every enum variant      | [`vocab`]         |
 //!
 //! Every configuration struct is validated once ([`Vehicle::validate`],
 //! [`Tuning::validate`]); errors are one `Copy` enum, [`AesError`], that names
@@ -46,7 +47,9 @@ pub mod target;
 pub mod trigger;
 pub mod tuning;
 pub mod vehicle;
+pub mod vocab;
 
 pub use error::AesError;
 pub use tuning::{LateralAccelPoint, Tuning};
 pub use vehicle::Vehicle;
+pub use vocab::UnknownName;

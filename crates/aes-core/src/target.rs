@@ -48,8 +48,9 @@ use crate::math::{abs, hypot, sin, sin_cos, wrap_angle};
 use crate::road::sinc;
 
 /// What a target is (informational; the prediction does not depend on it,
-/// except that `Static` targets must not move).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+/// except that `Static` targets must not move). Words (`as_str`, serde):
+/// [`crate::vocab`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum TargetKind {
     /// A pedestrian.
     Pedestrian,
