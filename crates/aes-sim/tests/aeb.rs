@@ -10,9 +10,9 @@
 )]
 
 use aes_core::geometry::Obb;
+use aes_sim::controllers::ABS_EFFICIENCY;
 use aes_sim::geometry::obb_intersects;
 use aes_sim::scenario::Scenario;
-use aes_sim::controllers::ABS_EFFICIENCY;
 use aes_sim::{catalog, run, AebBaseline, NoIntervention};
 
 mod common;
