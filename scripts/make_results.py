@@ -168,11 +168,17 @@ def main(argv: list[str] | None = None) -> int:
             {},
             {},
         ),
-        ("brake lag 0.001 s", {"brake_time_constant_s": 0.001}, {}),
-        ("steering lag 0.01 s", {"steering_time_constant_s": 0.01}, {}),
+        # Vehicle fields: the AES's self-model and (through it) the plant change together.
+        ("brake lag 0.001 s", {}, {"brake_time_constant_s": 0.001}),
+        ("steering lag 0.01 s", {}, {"steering_time_constant_s": 0.01}),
         ("steering rate limit 20 rad/s", {}, {"max_road_wheel_rate_radps": 20.0}),
         (
             "near-ideal actuators: lags 0.001 s, 20 rad/s",
+            {},
+            {"steering_time_constant_s": 0.001, "brake_time_constant_s": 0.001, "max_road_wheel_rate_radps": 20.0},
+        ),
+        (
+            "near-ideal plant, AES assumes the catalog's 0.1 s (mismatched self-model)",
             {"steering_time_constant_s": 0.001, "brake_time_constant_s": 0.001},
             {"max_road_wheel_rate_radps": 20.0},
         ),
@@ -198,6 +204,19 @@ def main(argv: list[str] | None = None) -> int:
             sc = variant(lc, vehicle={"max_road_wheel_angle_rad": angle, "max_road_wheel_rate_radps": rate}, mode=mode)
             row[mode] = aes.simulate(sc, baseline=False).metrics()
         authority_rows.append(row)
+    # The same grid with a self-model that matches the car (the AES knows the identified steering system).
+    matched_model = {
+        "steering_delay_s": lc.to_dict()["plant"]["steering_delay_s"],
+        "steering_natural_frequency_radps": lc.to_dict()["plant"].get("steering_natural_frequency_radps"),
+        "steering_damping_ratio": lc.to_dict()["plant"]["steering_damping_ratio"],
+    }
+    matched_rows = []
+    for label, angle, rate in authority_variants:
+        row = {"label": label, "angle": angle, "rate": rate}
+        for mode in ("steering", "combined"):
+            sc = variant(lc, vehicle={"max_road_wheel_angle_rad": angle, "max_road_wheel_rate_radps": rate, **matched_model}, mode=mode)
+            row[mode] = aes.simulate(sc, baseline=False).metrics()
+        matched_rows.append(row)
 
     # The steering system of the test car: delay, servo, tyre relaxation.
     lc_plant = lc.to_dict()["plant"]
@@ -299,7 +318,7 @@ def main(argv: list[str] | None = None) -> int:
     w("longitudinal and lateral relaxation, a steering system with setpoint delay, position servo and rate")
     w("and angle limits, lagged brake actuators with torque limits, ABS, perception with range,")
     w("field of view and occlusion) with the AES of `crates/aes-core` in the loop, next to an AEB-only")
-    w("baseline (11 m/s² request, 0.3 s ramp). The same runs from the command line:")
+    w("baseline (it brakes at the last moment its achievable deceleration min(11 m/s², 0.9·μ·g, brake limit) allows, with its 0.3 s ramp at 11 m/s² and the brake lag). The same runs from the command line:")
     w("")
     w("```sh")
     w("aes simulate                       # vru-crossing: summary + vru-crossing.png")
@@ -376,9 +395,9 @@ def main(argv: list[str] | None = None) -> int:
     for label, ye, dmin, coll in tracking_rows:
         w(f"| {label} | {fmt(ye)} | {fmt(dmin)} | {'yes' if coll else 'no'} |")
     w("")
-    w("The motion controller compensates a fixed 0.1 s steering lag (a constant in the core, see")
-    w("`docs/paper-notes.md`); with a faster simulated actuator that compensation is mismatched,")
-    w("which is why the near-ideal row is not the best one.")
+    w("The rows change the vehicle's actuator fields, so the AES's self-model (the lag it compensates,")
+    w("the rate it plans with) and the simulated car change together (the `[plant]` follows `ego.vehicle`);")
+    w("the last row changes only the plant, as before #12: the AES then compensates 0.1 s on a 1 ms actuator.")
     w("")
     w("Per control mode on the same scenario: " + "; ".join(
         f"{m}: {tracking_text(x)}, {outcome(x)}" for m, x in per_mode_crossing.items()
@@ -475,6 +494,23 @@ def main(argv: list[str] | None = None) -> int:
         w("Braking only builds the offset faster than steering only with every steering authority tried.")
     else:
         w("Steering only builds the offset faster than braking only with every steering authority tried.")
+    w("")
+    w("The same authorities with a self-model that matches the car (`ego.vehicle` carries the identified")
+    w(f"steering system: delay {matched_model['steering_delay_s']:g} s, ω_n {matched_model['steering_natural_frequency_radps']:g} rad/s, ζ {matched_model['steering_damping_ratio']:g}; "
+      "the AES predicts over the delay, plans a dead segment and a rate its servo can follow):")
+    w("")
+    w("| steering authority | angle [rad] | rate [rad/s] | steering only: 1 s [m] | steering only | max \\|y_e\\| [m] | combined: 1 s [m] | combined | max \\|y_e\\| [m] |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    for row in matched_rows:
+        st, co = row["steering"], row["combined"]
+        w(
+            f"| {row['label']} | {row['angle']:g} | {row['rate']:g} | {fmt(st['lateral_offset_at_1s_m'])} | {outcome(st)} | {fmt(st['max_lateral_error_m'])} | "
+            f"{fmt(co['lateral_offset_at_1s_m'])} | {outcome(co)} | {fmt(co['max_lateral_error_m'])} |"
+        )
+    w("")
+    w("The full grid (angles 0.03–0.55 rad × rates 0.1–0.7 rad/s, both modes, no collision and no road departure) is")
+    w("`crates/aes-sim/tests/authority.rs`.")
+    w("")
     mb = mm["braking"]
     w(f"The braking-only AES plans with the differential-braking capability including the lateral load")
     w(f"transfer; it triggers at TTC {fmt(mb['trigger_ttc_s'])} s and reaches {fmt(mb['max_lateral_accel_mps2'], 2)} m/s² at most (see")
@@ -499,8 +535,12 @@ def main(argv: list[str] | None = None) -> int:
     w(f"{'all' if len(both) == len(over) else len(both)} of them braking builds the offset before steering ({len(lead)} of the {len(grid)} overall): in this model the")
     w("paper's two observations of its steering-only run go together. The catalog takes, among the")
     w("combinations with the overshoot that stay on the road, those with the least equivalent lag")
-    w("(delay + 2ζ/ω_n), keeping the a-priori damping. The motion controller of the core still compensates a")
-    w("first-order 0.1 s lag only. How the offsets depend on the steering system (one change at a time from the catalog):")
+    w("(delay + 2ζ/ω_n), keeping the a-priori damping. **The lane-change files give the AES the paper's assumed")
+    w("steering model, a first-order 0.1 s lag without delay (their `ego.vehicle`, the preset's actuator fields),")
+    w("while the plant has the identified steering system (their `[plant]`, set on purpose)**: the paper's")
+    w("controller did not know its car's steering (\"poor controller performance\"), and reproducing its")
+    w("experiment needs that mismatch. With a self-model that matches the car, see the next table but one.")
+    w("How the offsets depend on the steering system (one change at a time from the catalog):")
     w("")
     w("| steering system | delay [s] | ω_n [rad/s] | ζ | σ_α [m] | steering: 1 s [m] | 2 s [m] | 3 s [m] | max \\|y_e\\| [m] | braking: 1 s [m] | combined: 1 s [m] | braking leads at 1 s |")
     w("|---|---|---|---|---|---|---|---|---|---|---|---|")

@@ -238,10 +238,17 @@ fn ranges_the_aes_would_refuse_every_cycle_are_refused_by_the_file() {
         "right_edge_m = -2.0\nfriction_coefficient = 1.5\n",
     );
     assert!(Scenario::from_toml_str(&ok, "ok.toml").is_ok());
-    // A driver's steering-wheel angle beyond ±1.5 rad at the road wheel.
-    let doc = format!("{BASE}[driver]\nsteering_wheel_angle_rad = 19.0\n");
+    // A driver's steering-wheel angle beyond ±1.5 rad at the road wheel (a
+    // car with steering ratio 10: beyond ±15 rad at the wheel).
+    let car = BASE.replace(
+        "speed_mps = 20.0\n",
+        "speed_mps = 20.0\nvehicle = { preset = \"passenger_car\", steering_ratio = 10.0 }\n",
+    );
+    let ok = format!("{car}[driver]\nsteering_wheel_angle_rad = 14.9\n");
+    assert!(Scenario::from_toml_str(&ok, "ok.toml").is_ok());
+    let doc = format!("{car}[driver]\nsteering_wheel_angle_rad = 15.1\n");
     assert_names(&err(&doc), "driver.steering_wheel_angle_rad");
-    let doc = format!("{BASE}[driver]\nsteering_wheel_profile = [[0.0, 0.0], [1.0, -19.0]]\n");
+    let doc = format!("{car}[driver]\nsteering_wheel_profile = [[0.0, 0.0], [1.0, -15.1]]\n");
     assert_names(&err(&doc), "driver.steering_wheel_profile[1]");
 }
 
