@@ -1355,6 +1355,10 @@ class Scenario:
 class SimulationRun:
     """One finished closed-loop run (see :func:`run_scenario`)."""
 
+    STATE_NAMES: ClassVar[tuple[_State, ...]]
+    """The AES state words in code order: ``status.aes.state`` holds the index
+    into this tuple."""
+
     @property
     def controller(self) -> Literal["aes", "aeb", "none"]:
         """Which controller drove the run."""

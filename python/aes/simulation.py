@@ -60,9 +60,10 @@ __all__ = [
 DEFAULT_SCENARIO = "vru-crossing"
 #: The control modes of the paper's experiments.
 MODES = ("steering", "braking", "combined")
-#: Codes of the ``status.aes.state`` channel.
-STATE_NAMES = {0: "off", 1: "standby", 2: "monitoring", 3: "warning", 4: "in_regulation", 5: "aborted"}
-_IN_REGULATION = 4
+#: Codes of the ``status.aes.state`` channel: code → the core's state word
+#: (the code is the word's index in ``SimulationRun.STATE_NAMES``).
+STATE_NAMES = dict(enumerate(SimulationRun.STATE_NAMES))
+_IN_REGULATION = SimulationRun.STATE_NAMES.index("in_regulation")
 
 _FloatArray = NDArray[np.float64]
 

@@ -15,37 +15,23 @@ use aes_core::{Tuning, Vehicle};
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyString;
 
 use crate::convert;
-use crate::error::{core_error, core_error_renamed, input_error, type_error};
+use crate::error::{core_error, core_error_renamed, input_error};
+use crate::words;
 
-/// `"steering"` | `"braking"` | `"combined"`.
+/// The word of a control mode (`aes_core::vocab`).
 pub fn mode_name(mode: ControlMode) -> &'static str {
-    match mode {
-        ControlMode::Steering => "steering",
-        ControlMode::Braking => "braking",
-        ControlMode::Combined => "combined",
-    }
+    mode.as_str()
 }
 
-/// The `mode` argument.
+/// The `mode` argument: one of `ControlMode::NAMES`.
 ///
 /// # Errors
 /// `TypeError` for a non-string; `InputError` naming `mode` for another
 /// string.
 pub fn mode_arg(obj: &Bound<'_, PyAny>) -> PyResult<ControlMode> {
-    const EXPECTED: &str = "'steering', 'braking' or 'combined'";
-    let text = obj
-        .cast::<PyString>()
-        .map_err(|_| type_error("mode", EXPECTED, obj))?
-        .to_cow()?;
-    match text.as_ref() {
-        "steering" => Ok(ControlMode::Steering),
-        "braking" => Ok(ControlMode::Braking),
-        "combined" => Ok(ControlMode::Combined),
-        _ => Err(input_error("mode", &format!("must be {EXPECTED}"), None)),
-    }
+    words::word_arg("mode", ControlMode::NAMES, obj)
 }
 
 /// The `poles` argument: two real poles σ1, σ2 < 0, 1/s.

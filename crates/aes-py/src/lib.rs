@@ -37,6 +37,7 @@ mod target;
 mod trigger;
 mod tuning;
 mod vehicle;
+mod words;
 
 /// The compiled core of the `aes` Python package.
 #[pymodule]

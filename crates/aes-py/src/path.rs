@@ -12,30 +12,19 @@ use aes_core::AesError;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
+use pyo3::types::PyDict;
 
 use crate::convert;
 use crate::error::{core_error, input_error, type_error};
 
-/// `"left"` / `"right"`.
+/// The word of a side (`aes_core::vocab`).
 pub fn side_name(side: Side) -> &'static str {
-    match side {
-        Side::Left => "left",
-        Side::Right => "right",
-    }
+    side.as_str()
 }
 
 /// The `side` argument: `"left"` or `"right"`.
 fn side_arg(obj: &Bound<'_, PyAny>) -> PyResult<Side> {
-    let text = obj
-        .cast::<PyString>()
-        .map_err(|_| type_error("side", "'left' or 'right'", obj))?
-        .to_cow()?;
-    match text.as_ref() {
-        "left" => Ok(Side::Left),
-        "right" => Ok(Side::Right),
-        _ => Err(input_error("side", "must be 'left' or 'right'", None)),
-    }
+    crate::words::word_arg("side", Side::NAMES, obj)
 }
 
 /// Makes a NumPy array read-only (`arr.setflags(write=False)`).

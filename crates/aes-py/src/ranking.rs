@@ -19,13 +19,9 @@ use crate::error::type_error;
 use crate::path::PyPath;
 use crate::target::target_set;
 
-/// `"ok"` | `"drivable"` | `"collision"`.
+/// The word of a reject reason (`aes_core::vocab`).
 pub fn reason_name(reason: RejectReason) -> &'static str {
-    match reason {
-        RejectReason::Ok => "ok",
-        RejectReason::Drivable => "drivable",
-        RejectReason::Collision => "collision",
-    }
+    reason.as_str()
 }
 
 /// How many (sample, target) pairs each stage of the four-stage collision

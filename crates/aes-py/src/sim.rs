@@ -13,13 +13,11 @@
 //!   replan (`plans`), so that the candidate paths can be drawn without
 //!   planning again.
 //!
-//! Besides the channels `aes-sim` logs, an AES run logs
-//! `status.monitor.ttc_s`: the time to collision of the ego's current
-//! motion against the sensed targets and obstacles at *every* cycle, computed
-//! with the core's own `trigger::time_to_collision_s` on the same inputs the
-//! AES gets. The AES itself reports `aes.ttc_s` only while it plans (not in
-//! regulation, where it reports ∞); outside regulation the two are the same
-//! computation (checked in `tests/test_simulate.py`).
+//! The AES run is `aes_sim::AesRecorder`: besides the channels the adapter
+//! logs it adds `status.monitor.ttc_s` (the time to collision of the ego's
+//! current motion at *every* cycle, see `aes_sim::recorder`) and
+//! `status.monitor.dropped`. This file only converts: arguments in, arrays
+//! and dicts out.
 //!
 //! Errors (the one place where `SimError` becomes a Python exception):
 //! scenario errors → `InputError` naming the field as the TOML spells it
@@ -30,25 +28,21 @@ use std::fs;
 use std::io;
 use std::path::{Path as FsPath, PathBuf};
 
-use aes_core::math::{atan2, hypot};
-use aes_core::path::Path;
-use aes_core::ranking::{PathEvaluation, RejectReason};
+use aes_core::control::ControlMode;
 use aes_core::state_machine::AesState;
-use aes_core::target::{Target, TargetKind as CoreKind, TargetSet};
-use aes_core::trigger::time_to_collision_s;
-use aes_core::{Tuning, Vehicle};
-use aes_sim::aes_adapter::MOVING_SPEED_MPS;
 use aes_sim::results::Collision;
+use aes_sim::scenario::toml_with_control_mode;
 use aes_sim::{
-    catalog, run, ActuatorRequest, AebBaseline, AesController, ControlMode, Controller,
-    ControllerInput, NoIntervention, Scenario, SimError, SimResult, TargetKind,
+    catalog, run, AebBaseline, AesRecorder, NoIntervention, PlanSnapshot, Scenario, SimError,
+    SimResult,
 };
 use numpy::PyArray1;
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 
 use crate::config::path_arg;
+use crate::control::mode_arg;
 use crate::error::{input_error, type_error};
 use crate::path::PyPath;
 use crate::tuning::PyTuning;
@@ -117,71 +111,6 @@ fn io_error(path: &FsPath, err: &io::Error) -> PyErr {
 
 // ---------------------------------------------------------------- scenario
 
-/// Scenario file name of a control mode.
-fn mode_name(mode: ControlMode) -> &'static str {
-    match mode {
-        ControlMode::Steering => "steering",
-        ControlMode::Braking => "braking",
-        ControlMode::Combined => "combined",
-    }
-}
-
-/// The `mode` argument: `"steering"`, `"braking"` or `"combined"`.
-fn mode_arg(obj: &Bound<'_, PyAny>) -> PyResult<ControlMode> {
-    let expected = "'steering', 'braking' or 'combined'";
-    let text = obj
-        .cast::<PyString>()
-        .map_err(|_| type_error("mode", expected, obj))?
-        .to_cow()?;
-    match text.as_ref() {
-        "steering" => Ok(ControlMode::Steering),
-        "braking" => Ok(ControlMode::Braking),
-        "combined" => Ok(ControlMode::Combined),
-        _ => Err(input_error(
-            "mode",
-            &format!("must be {expected} (got '{text}')"),
-            None,
-        )),
-    }
-}
-
-/// `text` with its top-level `control_mode` set to `mode`, comments kept:
-/// the assignment before the first table header is replaced, or inserted
-/// in front of that header.
-fn set_top_level_mode(text: &str, mode: ControlMode) -> String {
-    let line = format!("control_mode = \"{}\"", mode_name(mode));
-    let mut out: Vec<String> = Vec::new();
-    let mut in_header = true;
-    let mut done = false;
-    for raw in text.lines() {
-        let trimmed = raw.trim_start();
-        if in_header && trimmed.starts_with('[') {
-            in_header = false;
-            if !done {
-                out.push(line.clone());
-                done = true;
-            }
-        }
-        let is_mode = trimmed
-            .strip_prefix("control_mode")
-            .is_some_and(|rest| rest.trim_start().starts_with('='));
-        if in_header && is_mode {
-            if !done {
-                out.push(line.clone());
-                done = true;
-            }
-            continue;
-        }
-        out.push(raw.to_owned());
-    }
-    if !done {
-        out.push(line);
-    }
-    let mut joined = out.join("\n");
-    joined.push('\n');
-    joined
-}
-
 /// A closed-loop scenario (paper §V): road, ego, driver, sensor, plant,
 /// targets, static obstacles, control mode and timing, parsed strictly
 /// and validated (`docs/scenarios.md`).
@@ -244,21 +173,15 @@ impl PyScenario {
     }
 
     /// The same scenario with another control mode (`"steering"`,
-    /// `"braking"` or `"combined"`); its `toml` has `control_mode` replaced.
-    fn with_mode(&self, #[pyo3(from_py_with = mode_arg)] mode: ControlMode) -> PyResult<Self> {
-        let text = set_top_level_mode(&self.toml, mode);
-        let mut copy = Self::parse(&text, &self.file, self.on_disk)?;
-        if copy.inner.control_mode != mode {
-            // Not expected (the assignment is at the top level); refuse
-            // rather than return a scenario with the wrong mode.
-            return Err(input_error(
-                "control_mode",
-                "could not be replaced in the document",
-                Some(FsPath::new(&self.file)),
-            ));
+    /// `"braking"` or `"combined"`); its `toml` has `control_mode` replaced
+    /// (`aes_sim::scenario::toml_with_control_mode`, comments kept).
+    fn with_mode(&self, #[pyo3(from_py_with = mode_arg)] mode: ControlMode) -> Self {
+        Self {
+            inner: self.inner.with_mode(mode),
+            toml: toml_with_control_mode(&self.toml, mode),
+            file: self.file.clone(),
+            on_disk: self.on_disk,
         }
-        copy.on_disk = self.on_disk;
-        Ok(copy)
     }
 
     /// Scenario name (the catalog key for catalog scenarios).
@@ -282,7 +205,7 @@ impl PyScenario {
     /// How the AES may actuate: `"steering"`, `"braking"` or `"combined"`.
     #[getter]
     fn mode(&self) -> &'static str {
-        mode_name(self.inner.control_mode)
+        self.inner.control_mode.as_str()
     }
 
     /// Controller (AES) cycle rate, Hz.
@@ -342,7 +265,7 @@ impl PyScenario {
             let (length_m, width_m) = t.size_m();
             let d = PyDict::new(py);
             d.set_item("label", &t.label)?;
-            d.set_item("kind", t.kind.name())?;
+            d.set_item("kind", t.kind.as_str())?;
             d.set_item("length_m", length_m)?;
             d.set_item("width_m", width_m)?;
             d.set_item("s_m", t.s_m)?;
@@ -421,7 +344,7 @@ impl PyScenario {
         format!(
             "Scenario(name='{}', mode='{}', duration_s={}, source='{}')",
             self.inner.name,
-            mode_name(self.inner.control_mode),
+            self.inner.control_mode.as_str(),
             self.inner.duration_s,
             self.file
         )
@@ -466,153 +389,6 @@ pub fn scenario_catalog() -> PyResult<Vec<(String, String)>> {
         .collect()
 }
 
-// -------------------------------------------------------------- recording
-
-/// The path set of one planning cycle the AES acted on.
-#[derive(Clone, Debug)]
-struct PlanSnapshot {
-    kind: &'static str,
-    time_s: f64,
-    /// Pose of the path set's frame (road-aligned at the ego's CoG) in the
-    /// world frame: x, y, heading.
-    frame: (f64, f64, f64),
-    speed_mps: f64,
-    paths: Vec<Path>,
-    evaluations: Vec<PathEvaluation>,
-    selected: Option<usize>,
-}
-
-/// The AES in the loop, recording its path sets and the monitor TTC.
-struct Recorder {
-    aes: AesController,
-    vehicle: Vehicle,
-    tuning: Tuning,
-    targets: TargetSet,
-    plans: Vec<PlanSnapshot>,
-    last_state: Option<AesState>,
-}
-
-impl Recorder {
-    fn new(scenario: &Scenario) -> Result<Self, SimError> {
-        Ok(Self {
-            aes: AesController::new(scenario)?,
-            vehicle: scenario.ego.vehicle,
-            tuning: scenario.tuning.clone(),
-            targets: TargetSet::new(),
-            plans: Vec::new(),
-            last_state: None,
-        })
-    }
-
-    /// TTC of the ego's current motion: the core's computation on the
-    /// sensed targets and obstacles in the road-aligned frame at the ego,
-    /// mapped exactly as `AesController` and `Aes::step` map them.
-    fn monitor_ttc_s(&mut self, input: &ControllerInput) -> f64 {
-        self.targets.clear();
-        let range = self.tuning.max_target_range_m;
-        let psi = input.road.heading_relative_rad;
-        for t in &input.targets {
-            let speed = hypot(t.vx_mps, t.vy_mps);
-            let standing = t.kind == TargetKind::Object || speed < MOVING_SPEED_MPS;
-            let heading = if standing {
-                t.heading_rad
-            } else {
-                atan2(t.vy_mps, t.vx_mps)
-            };
-            let (x_m, y_m) = input.vehicle_to_road_frame(t.x_m, t.y_m);
-            // NaN positions are out of range, as in `Aes::step`.
-            let in_range = hypot(x_m, y_m) <= range;
-            if !in_range {
-                continue;
-            }
-            let target = Target {
-                x_m,
-                y_m,
-                heading_rad: heading + psi,
-                speed_mps: if standing { 0.0 } else { speed },
-                length_m: t.length_m,
-                width_m: t.width_m,
-                yaw_rate_radps: 0.0,
-                accel_mps2: 0.0,
-                kind: if t.kind == TargetKind::Object {
-                    CoreKind::Static
-                } else {
-                    t.kind.into()
-                },
-            };
-            let _ = self.targets.push(target);
-        }
-        for o in &input.obstacles {
-            let (x_m, y_m) = input.vehicle_to_road_frame(o.x_m, o.y_m);
-            // NaN positions are out of range, as in `Aes::step`.
-            let in_range = hypot(x_m, y_m) <= range;
-            if !in_range {
-                continue;
-            }
-            let _ = self.targets.push(Target::stationary(
-                x_m,
-                y_m,
-                o.heading_rad + psi,
-                o.length_m,
-                o.width_m,
-            ));
-        }
-        let e = &input.ego;
-        time_to_collision_s(
-            &self.vehicle,
-            &self.tuning,
-            if e.speed_mps > 0.0 { e.speed_mps } else { 0.0 },
-            e.yaw_rate_radps,
-            psi,
-            input.road.curvature_per_m,
-            0.0,
-            &self.targets,
-        )
-    }
-
-    fn snapshot(&mut self, kind: &'static str, t_s: f64, input: &ControllerInput) {
-        let aes = self.aes.aes();
-        let e = &input.ego;
-        self.plans.push(PlanSnapshot {
-            kind,
-            time_s: t_s,
-            frame: (e.x_m, e.y_m, e.yaw_rad - input.road.heading_relative_rad),
-            speed_mps: e.speed_mps,
-            paths: aes.path_set().paths().to_vec(),
-            evaluations: aes.evaluations().to_vec(),
-            selected: self.aes.last_output().and_then(|o| o.selected_index),
-        });
-    }
-}
-
-impl Controller for Recorder {
-    fn name(&self) -> &str {
-        "aes"
-    }
-
-    fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest {
-        let mut request = self.aes.step(t_s, input);
-        let stepped = request.status.iter().any(|(n, _)| n == "aes.state");
-        if stepped {
-            if let Some(out) = self.aes.last_output().copied() {
-                if out.started {
-                    self.snapshot("trigger", t_s, input);
-                } else if out.replanned {
-                    self.snapshot("replan", t_s, input);
-                } else if out.state == AesState::Aborted
-                    && self.last_state != Some(AesState::Aborted)
-                {
-                    self.snapshot("abort", t_s, input);
-                }
-                self.last_state = Some(out.state);
-            }
-        }
-        let ttc = self.monitor_ttc_s(input);
-        request.status.push(("monitor.ttc_s".into(), ttc));
-        request
-    }
-}
-
 // ------------------------------------------------------------------- runs
 
 /// One finished closed-loop run: every logged channel, the summary and —
@@ -629,6 +405,14 @@ pub struct PySimulationRun {
 
 #[pymethods]
 impl PySimulationRun {
+    /// The AES state words in code order: the `status.aes.state` channel
+    /// holds the index into this tuple (`aes_core::vocab`, `AesState::NAMES`).
+    #[classattr]
+    #[pyo3(name = "STATE_NAMES")]
+    fn state_names(py: Python<'_>) -> PyResult<Py<PyTuple>> {
+        Ok(PyTuple::new(py, AesState::NAMES)?.unbind())
+    }
+
     /// `"aes"`, `"aeb"` or `"none"`.
     #[getter]
     fn controller(&self) -> &str {
@@ -732,21 +516,13 @@ fn summary_dict<'py>(py: Python<'py>, r: &SimResult) -> PyResult<Bound<'py, PyDi
     Ok(d)
 }
 
-fn reason_name(reason: RejectReason) -> &'static str {
-    match reason {
-        RejectReason::Ok => "ok",
-        RejectReason::Drivable => "drivable",
-        RejectReason::Collision => "collision",
-    }
-}
-
 fn plan_dict<'py>(py: Python<'py>, p: &PlanSnapshot) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("kind", p.kind)?;
+    d.set_item("kind", p.event.as_str())?;
     d.set_item("time_s", p.time_s)?;
-    d.set_item("frame_x_m", p.frame.0)?;
-    d.set_item("frame_y_m", p.frame.1)?;
-    d.set_item("frame_heading_rad", p.frame.2)?;
+    d.set_item("frame_x_m", p.frame_x_m)?;
+    d.set_item("frame_y_m", p.frame_y_m)?;
+    d.set_item("frame_heading_rad", p.frame_heading_rad)?;
     d.set_item("speed_mps", p.speed_mps)?;
     let paths = PyList::empty(py);
     for path in &p.paths {
@@ -760,7 +536,7 @@ fn plan_dict<'py>(py: Python<'py>, p: &PlanSnapshot) -> PyResult<Bound<'py, PyDi
     )?;
     d.set_item(
         "reason",
-        ev.iter().map(|e| reason_name(e.reason)).collect::<Vec<_>>(),
+        ev.iter().map(|e| e.reason.as_str()).collect::<Vec<_>>(),
     )?;
     d.set_item("cost", ev.iter().map(|e| e.cost).collect::<Vec<_>>())?;
     d.set_item(
@@ -828,9 +604,9 @@ pub fn run_scenario(
         move || -> Result<(SimResult, Vec<PlanSnapshot>), SimError> {
             match controller {
                 Which::Aes => {
-                    let mut recorder = Recorder::new(&scenario)?;
+                    let mut recorder = AesRecorder::new(&scenario)?;
                     let result = run(&scenario, &mut recorder)?;
-                    Ok((result, recorder.plans))
+                    Ok((result, recorder.into_plans()))
                 }
                 Which::Aeb => {
                     let mut aeb = AebBaseline::new(&scenario.ego.vehicle, &scenario.aeb);
@@ -864,24 +640,4 @@ pub fn run_scenario(
         plans: plan_list.unbind(),
         rows: result.series.len(),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_mode_is_replaced_or_inserted_at_the_top_level() {
-        let text =
-            "# c\nname = \"x\"\ncontrol_mode = \"combined\" # keep?\n[road]\ncontrol_mode = 1\n";
-        let out = set_top_level_mode(text, ControlMode::Braking);
-        assert_eq!(
-            out,
-            "# c\nname = \"x\"\ncontrol_mode = \"braking\"\n[road]\ncontrol_mode = 1\n"
-        );
-        let out = set_top_level_mode("name = \"x\"\n[road]\n", ControlMode::Steering);
-        assert_eq!(out, "name = \"x\"\ncontrol_mode = \"steering\"\n[road]\n");
-        let out = set_top_level_mode("name = \"x\"", ControlMode::Steering);
-        assert_eq!(out, "name = \"x\"\ncontrol_mode = \"steering\"\n");
-    }
 }

@@ -37,48 +37,14 @@ use crate::trigger::decision_name;
 use crate::tuning::PyTuning;
 use crate::vehicle::PyVehicle;
 
-/// `"off"` | `"standby"` | `"monitoring"` | `"warning"` | `"in_regulation"`
-/// | `"aborted"`.
+/// The word of a state (`aes_core::vocab`).
 pub fn state_name(state: AesState) -> &'static str {
-    match state {
-        AesState::Off => "off",
-        AesState::Standby => "standby",
-        AesState::Monitoring => "monitoring",
-        AesState::Warning => "warning",
-        AesState::InRegulation => "in_regulation",
-        AesState::Aborted => "aborted",
-    }
+    state.as_str()
 }
 
-/// The snake_case name of a transition reason.
+/// The word of a transition reason (`aes_core::vocab`).
 pub fn reason_name(reason: TransitionReason) -> &'static str {
-    use TransitionReason as R;
-    match reason {
-        R::SwitchedOff => "switched_off",
-        R::FatalFault => "fatal_fault",
-        R::Initialised => "initialised",
-        R::NoTargets => "no_targets",
-        R::TargetsAvailable => "targets_available",
-        R::TargetsOutOfRange => "targets_out_of_range",
-        R::PerceptionFailure => "perception_failure",
-        R::NoThreat => "no_threat",
-        R::SystemError => "system_error",
-        R::WarningTriggered => "warning_triggered",
-        R::TtcRecovered => "ttc_recovered",
-        R::RegulationTriggered => "regulation_triggered",
-        R::LateRegulationTriggered => "late_regulation_triggered",
-        R::TooLate => "too_late",
-        R::NoFeasiblePath => "no_feasible_path",
-        R::Regulating => "regulating",
-        R::Replanned => "replanned",
-        R::PerceptionLostContinuing => "perception_lost_continuing",
-        R::ManoeuvreComplete => "manoeuvre_complete",
-        R::NoFeasibleReplan => "no_feasible_replan",
-        R::Malfunction => "malfunction",
-        R::DriverOverride => "driver_override",
-        R::AbortHold => "abort_hold",
-        R::Reinitialised => "reinitialised",
-    }
+    reason.as_str()
 }
 
 /// The ego's motion in a fixed odometry frame (any frame that does not move
@@ -373,8 +339,7 @@ impl PyStepOutput {
     fn time_issue(&self) -> Option<&'static str> {
         match self.inner.time_issue {
             TimeIssue::None => None,
-            TimeIssue::Stale => Some("stale"),
-            TimeIssue::Jump => Some("jump"),
+            issue @ (TimeIssue::Stale | TimeIssue::Jump) => Some(issue.as_str()),
         }
     }
 

@@ -10,37 +10,21 @@ use aes_core::AesError;
 use numpy::ndarray::Array2;
 use numpy::{PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString, PyTuple};
+use pyo3::types::{PyDict, PyTuple};
 
 use crate::config::float_repr;
 use crate::convert::{self, bounded_items};
 use crate::error::{core_error, input_error, type_error};
 use crate::path::freeze;
 
-/// `"pedestrian"` | `"cyclist"` | `"vehicle"` | `"static"`.
+/// The word of a target kind (`aes_core::vocab`).
 pub fn kind_name(kind: TargetKind) -> &'static str {
-    match kind {
-        TargetKind::Pedestrian => "pedestrian",
-        TargetKind::Cyclist => "cyclist",
-        TargetKind::Vehicle => "vehicle",
-        TargetKind::Static => "static",
-    }
+    kind.as_str()
 }
 
-/// The `kind` argument.
+/// The `kind` argument: one of `TargetKind::NAMES`.
 fn kind_arg(obj: &Bound<'_, PyAny>) -> PyResult<TargetKind> {
-    const EXPECTED: &str = "'pedestrian', 'cyclist', 'vehicle' or 'static'";
-    let text = obj
-        .cast::<PyString>()
-        .map_err(|_| type_error("kind", EXPECTED, obj))?
-        .to_cow()?;
-    match text.as_ref() {
-        "pedestrian" => Ok(TargetKind::Pedestrian),
-        "cyclist" => Ok(TargetKind::Cyclist),
-        "vehicle" => Ok(TargetKind::Vehicle),
-        "static" => Ok(TargetKind::Static),
-        _ => Err(input_error("kind", &format!("must be {EXPECTED}"), None)),
-    }
+    crate::words::word_arg("kind", TargetKind::NAMES, obj)
 }
 
 /// The `trajectory` argument: an array-like of shape (N, 4), rows

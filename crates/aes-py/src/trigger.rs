@@ -7,14 +7,9 @@ use pyo3::prelude::*;
 
 use crate::convert;
 
-/// `"none"` | `"warning"` | `"regulation"` | `"too_late"`.
+/// The word of a trigger decision (`aes_core::vocab`).
 pub fn decision_name(decision: TriggerDecision) -> &'static str {
-    match decision {
-        TriggerDecision::None => "none",
-        TriggerDecision::Warning => "warning",
-        TriggerDecision::Regulation => "regulation",
-        TriggerDecision::TooLate => "too_late",
-    }
+    decision.as_str()
 }
 
 /// The trigger decision for one cycle, with m = `tuning.trigger_margin_s`

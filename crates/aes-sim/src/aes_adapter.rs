@@ -9,11 +9,11 @@
 //!   vehicle frame with zero yaw rate and acceleration (the simulator's
 //!   sensor delivers no more); its speed is |v| and its heading the
 //!   direction of its velocity when moving (≥ [`MOVING_SPEED_MPS`]), else
-//!   the box heading; a stationary `object` gets speed 0 (the core's
+//!   the box heading; a `static` target gets speed 0 (the core's
 //!   `Static` must not move). Sensed static obstacles are added as `Static`
 //!   targets (so that the collision check sees a parked car on the road);
 //! - drivable space: the road edges relative to the CoG
-//!   ([`crate::runner::RoadGeometry`]), strips of
+//!   ([`crate::interface::RoadGeometry`]), strips of
 //!   [`aes_core::drivable::DEFAULT_STRIP_WIDTH_M`], length
 //!   [`DRIVABLE_LENGTH_M`] (shortened on curved roads so that |κ|·length ≤
 //!   1.5), curvature at the ego's offset; each sensed obstacle blocks its
@@ -35,11 +35,12 @@ use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M};
 use aes_core::math::{abs, atan2, hypot};
 use aes_core::road::to_road;
 use aes_core::state_machine::AesState;
-use aes_core::target::{Target, TargetKind as CoreKind, TargetSet};
+use aes_core::target::{Target, TargetKind, TargetSet};
 
 use crate::error::SimError;
-use crate::runner::{ActuatorRequest, Controller, ControllerInput};
-use crate::scenario::{ControlMode, Scenario, TargetKind};
+use crate::interface::{ActuatorRequest, Controller, ControllerInput};
+use crate::perception::SensedTarget;
+use crate::scenario::{ControlMode, Scenario};
 
 /// Below this speed a sensed target is treated as standing (its heading is
 /// its box's), m/s.
@@ -48,17 +49,36 @@ pub const MOVING_SPEED_MPS: f64 = 0.1;
 /// Length of the drivable space handed to the AES on a straight road, m.
 pub const DRIVABLE_LENGTH_M: f64 = 150.0;
 
-/// Numeric code of an AES state for the `aes.state` channel: Off 0,
-/// Standby 1, Monitoring 2, Warning 3, InRegulation 4, Aborted 5.
+/// Numeric code of an AES state for the `aes.state` channel: its position
+/// in `AesState::NAMES` (`AesState::index`): off 0, standby 1,
+/// monitoring 2, warning 3, in_regulation 4, aborted 5.
 #[must_use]
 pub fn state_code(state: AesState) -> f64 {
-    match state {
-        AesState::Off => 0.0,
-        AesState::Standby => 1.0,
-        AesState::Monitoring => 2.0,
-        AesState::Warning => 3.0,
-        AesState::InRegulation => 4.0,
-        AesState::Aborted => 5.0,
+    aes_core::math::to_f64(state.index())
+}
+
+/// A sensed target as the core's CTRA target in the current vehicle frame
+/// (see the module docs: zero yaw rate and acceleration; the heading of
+/// its velocity when moving, else its box's; a `Static` target or one
+/// below [`MOVING_SPEED_MPS`] stands).
+#[must_use]
+pub fn core_target(t: &SensedTarget) -> Target {
+    let speed = hypot(t.vx_mps, t.vy_mps);
+    let standing = t.kind == TargetKind::Static || speed < MOVING_SPEED_MPS;
+    Target {
+        x_m: t.x_m,
+        y_m: t.y_m,
+        heading_rad: if standing {
+            t.heading_rad
+        } else {
+            atan2(t.vy_mps, t.vx_mps)
+        },
+        speed_mps: if standing { 0.0 } else { speed },
+        length_m: t.length_m,
+        width_m: t.width_m,
+        yaw_rate_radps: 0.0,
+        accel_mps2: 0.0,
+        kind: t.kind,
     }
 }
 
@@ -68,6 +88,7 @@ pub struct AesController {
     aes: Aes,
     targets: TargetSet,
     last: Option<StepOutput>,
+    stepped: bool,
 }
 
 impl AesController {
@@ -79,13 +100,14 @@ impl AesController {
     /// field it names).
     pub fn new(scenario: &Scenario) -> Result<Self, SimError> {
         let mut config = AesConfig::standard(scenario.ego.vehicle, scenario.tuning.clone());
-        config.mode = scenario.control_mode.into();
+        config.mode = scenario.control_mode;
         config.cycle_dt_s = 1.0 / scenario.controller_rate_hz;
         let aes = Aes::new(config).map_err(|e| SimError::config(e.field(), e.to_string()))?;
         Ok(Self {
             aes,
             targets: TargetSet::new(),
             last: None,
+            stepped: false,
         })
     }
 
@@ -101,34 +123,22 @@ impl AesController {
         self.last.as_ref()
     }
 
+    /// Whether the last [`Controller::step`] ran the AES (false before the
+    /// first cycle and when the cycle had no drivable space, see
+    /// `aes.adapter_no_drivable_space`): [`Self::last_output`] is this
+    /// cycle's output exactly when this is true.
+    #[must_use]
+    pub fn stepped(&self) -> bool {
+        self.stepped
+    }
+
     /// Fills the target set from the sensed targets and obstacles; returns
     /// how many did not fit.
     fn fill_targets(&mut self, input: &ControllerInput) -> usize {
         self.targets.clear();
         let mut dropped: usize = 0;
         for t in &input.targets {
-            let speed = hypot(t.vx_mps, t.vy_mps);
-            let standing = t.kind == TargetKind::Object || speed < MOVING_SPEED_MPS;
-            let target = Target {
-                x_m: t.x_m,
-                y_m: t.y_m,
-                heading_rad: if standing {
-                    t.heading_rad
-                } else {
-                    atan2(t.vy_mps, t.vx_mps)
-                },
-                speed_mps: if standing { 0.0 } else { speed },
-                length_m: t.length_m,
-                width_m: t.width_m,
-                yaw_rate_radps: 0.0,
-                accel_mps2: 0.0,
-                kind: if t.kind == TargetKind::Object {
-                    CoreKind::Static
-                } else {
-                    t.kind.into()
-                },
-            };
-            if self.targets.push(target).is_err() {
+            if self.targets.push(core_target(t)).is_err() {
                 dropped = dropped.saturating_add(1);
             }
         }
@@ -196,6 +206,7 @@ impl Controller for AesController {
 
     fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest {
         let dropped = self.fill_targets(input);
+        self.stepped = false;
         let Some(drivable) = Self::drivable(input) else {
             return ActuatorRequest {
                 status: vec![("aes.adapter_no_drivable_space".into(), 1.0)],
@@ -228,6 +239,7 @@ impl Controller for AesController {
         };
         let out = self.aes.step(&step_input);
         self.last = Some(out);
+        self.stepped = true;
         let steers = matches!(
             out.active_mode,
             Some(
@@ -277,8 +289,9 @@ impl Controller for AesController {
     }
 }
 
-/// The scenario's control mode as the core's.
+/// The scenario's control mode as the core's (the same type since the
+/// simulator uses the core's enum; kept for callers of the old API).
 #[must_use]
 pub fn core_mode(mode: ControlMode) -> aes_core::control::ControlMode {
-    mode.into()
+    mode
 }

@@ -3,7 +3,7 @@
 use aes_core::math::{abs, cos, sin, GRAVITY_MPS2};
 use aes_core::Vehicle;
 
-use crate::runner::{ActuatorRequest, Controller, ControllerInput};
+use crate::interface::{ActuatorRequest, Controller, ControllerInput};
 use crate::scenario::Aeb;
 
 /// The driver alone: holds the wheel as the scenario says, never brakes.

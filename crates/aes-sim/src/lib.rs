@@ -7,9 +7,11 @@
 //! | [`targets`]     | target motion (triggers, speed changes, waypoints)     |
 //! | [`scenario`]    | strict TOML scenarios (`docs/scenarios.md`)            |
 //! | [`catalog`]     | the scenarios shipped in the binary                    |
-//! | [`runner`]      | closed loop: [`Controller`] trait, [`Simulation`], [`run`] |
+//! | [`interface`]   | [`Controller`] trait, [`ControllerInput`], [`ActuatorRequest`] |
+//! | [`runner`]      | closed loop: [`Simulation`], [`run`] (logging, tracking) |
 //! | [`controllers`] | AEB-only baseline, driver only                         |
 //! | [`aes_adapter`] | the core's `Aes` as a [`Controller`]                   |
+//! | [`recorder`]    | the AES with its path sets and the monitor TTC recorded |
 //! | [`results`]     | columnar time series and summary                       |
 //! | [`geometry`]    | exact box–box and segment–box tests (ground truth)     |
 //!
@@ -39,8 +41,10 @@ pub mod catalog;
 pub mod controllers;
 pub mod error;
 pub mod geometry;
+pub mod interface;
 pub mod perception;
 pub mod plant;
+pub mod recorder;
 pub mod results;
 pub mod runner;
 pub mod scenario;
@@ -51,6 +55,7 @@ pub use aes_adapter::AesController;
 pub use catalog::{catalog, DEFAULT_SCENARIO};
 pub use controllers::{AebBaseline, NoIntervention};
 pub use error::SimError;
+pub use recorder::{AesRecorder, PlanEvent, PlanSnapshot};
 pub use results::{SimResult, Summary, TimeSeries};
 pub use runner::{
     run, run_with_baseline, ActuatorRequest, Comparison, Controller, ControllerInput,

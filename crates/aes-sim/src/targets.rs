@@ -302,7 +302,7 @@ mod tests {
         assert!((m.d_m + 2.0).abs() < 1e-12 && m.speed_mps == 0.0);
         // A car driving its lane on a curved road keeps its offset.
         let mut car = walker();
-        car.kind = TargetKind::Car;
+        car.kind = TargetKind::Vehicle;
         car.heading_rad = 0.0;
         car.speed_mps = 10.0;
         car.start = None;

@@ -14,187 +14,26 @@
 //! ([`Simulation::input`], then [`Simulation::advance`]) for a controller
 //! that lives elsewhere (Python).
 
+mod logging;
+mod tracking;
+
 use aes_core::geometry::Obb;
-use aes_core::math::{abs, hypot, sin_cos, to_f64, wrap_angle};
+use aes_core::math::{to_f64, wrap_angle};
 use aes_core::road::{from_road, to_road, RoadPoint};
-use aes_core::Vehicle;
 
 use crate::controllers::AebBaseline;
 use crate::error::SimError;
-use crate::geometry::{obb_distance_m, obb_intersects};
-use crate::perception::{Perception, Pose, SensedObstacle, SensedTarget, WorldObstacle};
-use crate::plant::double_track::{DoubleTrack, DoubleTrackOutputs, WHEELS, WHEEL_NAMES};
+pub use crate::interface::{
+    ActuatorRequest, Controller, ControllerInput, EgoMeasurement, FnController, RoadGeometry,
+};
+use crate::perception::{Perception, Pose, WorldObstacle};
+use crate::plant::double_track::{DoubleTrackOutputs, WHEELS};
 use crate::plant::{Plant, PlantCommand, PlantState};
-use crate::results::{Collision, SimResult, Summary, TimeSeries};
+use crate::results::{SimResult, Summary, TimeSeries};
 use crate::scenario::{Scenario, TargetKind};
 use crate::targets::{ego_gap_m, TargetMotion, TargetPose};
-
-/// What the ego's own sensors measure (ideal: no noise, no drift).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct EgoMeasurement {
-    /// Odometry X of the CoG in the world (scenario) frame, m.
-    pub x_m: f64,
-    /// Odometry Y of the CoG in the world frame, m.
-    pub y_m: f64,
-    /// Odometry heading in the world frame, rad (continuous, not wrapped).
-    pub yaw_rad: f64,
-    /// Longitudinal velocity v_x (vehicle frame), m/s.
-    pub speed_mps: f64,
-    /// Lateral velocity v_y (vehicle frame), m/s.
-    pub lateral_velocity_mps: f64,
-    /// Yaw rate, rad/s.
-    pub yaw_rate_radps: f64,
-    /// Longitudinal acceleration a_x at the CoG (vehicle frame), m/s².
-    pub longitudinal_accel_mps2: f64,
-    /// Lateral acceleration a_y at the CoG (vehicle frame), m/s².
-    pub lateral_accel_mps2: f64,
-    /// Actual road-wheel angle (steering actuator output), rad.
-    pub road_wheel_angle_rad: f64,
-    /// Wheel spin speeds (FL, FR, RL, RR), rad/s.
-    pub wheel_speed_radps: [f64; WHEELS],
-    /// Brake torque applied at each wheel (after the ABS), N·m.
-    pub brake_torque_nm: [f64; WHEELS],
-}
-
-/// The road relative to the ego.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RoadGeometry {
-    /// Arc length of the ego's CoG along the reference line, m.
-    pub s_m: f64,
-    /// Lateral offset d of the CoG from the reference line, m (left +).
-    pub lateral_offset_m: f64,
-    /// Ego heading relative to the road tangent, rad.
-    pub heading_relative_rad: f64,
-    /// Curvature of the road at the ego's offset, κ/(1 − κ·d), 1/m (the
-    /// curvature of the road-parallel line through the CoG).
-    pub curvature_per_m: f64,
-    /// Curvature of the reference line κ, 1/m.
-    pub reference_curvature_per_m: f64,
-    /// Distance from the CoG to the left edge along the road normal, m (> 0
-    /// while the CoG is on the road): left_edge − d.
-    pub left_edge_offset_m: f64,
-    /// Distance from the CoG to the right edge along the road normal, m
-    /// (< 0 while on the road): right_edge − d.
-    pub right_edge_offset_m: f64,
-    /// Lane width, m.
-    pub lane_width_m: f64,
-    /// The road's friction coefficient (an ideal estimator).
-    pub friction_coefficient: f64,
-}
-
-/// Everything a controller gets at one cycle.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct ControllerInput {
-    /// Time of this cycle, s.
-    pub t_s: f64,
-    /// Ego measurements.
-    pub ego: EgoMeasurement,
-    /// Targets as sensed (current vehicle frame, delayed by the latency).
-    pub targets: Vec<SensedTarget>,
-    /// Static obstacles in range and field of view (current vehicle frame).
-    pub obstacles: Vec<SensedObstacle>,
-    /// The road relative to the ego.
-    pub road: RoadGeometry,
-    /// The driver's steering-wheel angle, rad.
-    pub driver_steering_wheel_angle_rad: f64,
-    /// The driver's steering as a road-wheel angle (÷ steering ratio), rad.
-    pub driver_road_wheel_angle_rad: f64,
-}
-
-impl ControllerInput {
-    /// A vehicle-frame point in the road-aligned frame at the ego (origin at
-    /// the CoG, x along the road tangent, y to the left): rotation by the
-    /// heading relative to the road.
-    #[must_use]
-    pub fn vehicle_to_road_frame(&self, x_m: f64, y_m: f64) -> (f64, f64) {
-        let (s, c) = sin_cos(self.road.heading_relative_rad);
-        (c * x_m - s * y_m, s * x_m + c * y_m)
-    }
-}
-
-/// What a controller asks for at one cycle (held until the next).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct ActuatorRequest {
-    /// Road-wheel angle request, rad; `None` leaves the steering to the
-    /// driver. Non-finite values are treated as `None`.
-    pub road_wheel_angle_rad: Option<f64>,
-    /// Brake force request per wheel (FL, FR, RL, RR) at the tyre, N (torque
-    /// = force × wheel radius); negative or non-finite values mean 0.
-    pub brake_force_n: [f64; WHEELS],
-    /// Whether the controller is intervening (defines the activation time).
-    pub intervening: bool,
-    /// Free-form numeric status, logged as `status.<name>` channels.
-    pub status: Vec<(String, f64)>,
-}
-
-/// A controller called at the controller cycle.
-pub trait Controller {
-    /// Name used in summaries.
-    fn name(&self) -> &str {
-        "controller"
-    }
-
-    /// One cycle at time `t_s`.
-    fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest;
-}
-
-/// A controller from a closure (tests, quick experiments).
-pub struct FnController<F: FnMut(f64, &ControllerInput) -> ActuatorRequest> {
-    name: String,
-    f: F,
-}
-
-impl<F: FnMut(f64, &ControllerInput) -> ActuatorRequest> FnController<F> {
-    /// Wraps `f` under `name`.
-    pub fn new(name: &str, f: F) -> Self {
-        Self {
-            name: name.to_owned(),
-            f,
-        }
-    }
-}
-
-impl<F: FnMut(f64, &ControllerInput) -> ActuatorRequest> Controller for FnController<F> {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest {
-        (self.f)(t_s, input)
-    }
-}
-
-/// The ego body box (vehicle length × width, centred at the body centre).
-#[must_use]
-pub fn ego_body_obb(vehicle: &Vehicle, pose: &Pose) -> Obb {
-    let (s, c) = sin_cos(pose.yaw_rad);
-    let off = vehicle.body_center_offset_m();
-    Obb::from_validated(
-        pose.x_m + c * off,
-        pose.y_m + s * off,
-        pose.yaw_rad,
-        0.5 * vehicle.length_m,
-        0.5 * vehicle.width_m,
-    )
-}
-
-/// Running extrema for the summary.
-#[derive(Clone, Debug)]
-struct Tracker {
-    collision: Option<Collision>,
-    min_target: Vec<f64>,
-    min_obstacle: f64,
-    max_ay: f64,
-    max_decel: f64,
-    max_yaw_rate: f64,
-    max_delta: f64,
-    max_departure: f64,
-    activation_s: Option<f64>,
-}
-
-/// Margin by which a target's circumscribed-circle gap must exceed the
-/// closest distance so far before [`Simulation::track`] skips its exact
-/// distance, m.
-const FAR_GAP_M: f64 = 1e-6;
+pub use tracking::ego_body_obb;
+use tracking::Tracker;
 
 /// A running closed-loop simulation.
 #[derive(Clone, Debug)]
@@ -309,17 +148,7 @@ impl Simulation {
             input: ControllerInput::default(),
             visible_now: Vec::new(),
             series: TimeSeries::new(),
-            tracker: Tracker {
-                collision: None,
-                min_target: vec![f64::INFINITY; scenario.targets.len()],
-                min_obstacle: f64::INFINITY,
-                max_ay: 0.0,
-                max_decel: 0.0,
-                max_yaw_rate: 0.0,
-                max_delta: 0.0,
-                max_departure: 0.0,
-                activation_s: None,
-            },
+            tracker: Tracker::new(scenario.targets.len()),
             last_request: ActuatorRequest::default(),
             controller_name: String::from("controller"),
             finished: cycles_total == 0,
@@ -471,168 +300,6 @@ impl Simulation {
             driver_steering_wheel_angle_rad: sw,
             driver_road_wheel_angle_rad: rw,
         };
-    }
-
-    /// Collision, distances and extrema at time `t_s` (every plant step).
-    fn track(&mut self, t_s: f64) {
-        let vehicle = &self.scenario.ego.vehicle;
-        let pose = self.ego_pose();
-        let body = ego_body_obb(vehicle, &pose);
-        let k = self.scenario.road.curvature_per_m;
-        let (evx, evy) = DoubleTrack::world_velocity_mps(&self.state.body);
-        let body_radius_m = body.circumscribed_radius_m();
-        let mut hit: Option<Collision> = None;
-        for ((m, spec), min) in self
-            .motions
-            .iter()
-            .zip(&self.scenario.targets)
-            .zip(self.tracker.min_target.iter_mut())
-        {
-            let p = m.pose(k);
-            let ob = p.obb();
-            // The circumscribed circles bound the distance from below: a
-            // target provably farther than the closest distance so far (by
-            // 1 µm, far above rounding) changes neither the minimum nor the
-            // contact check, so its exact distance is not needed.
-            let gap = hypot(
-                ob.center_x_m - body.center_x_m,
-                ob.center_y_m - body.center_y_m,
-            ) - ob.circumscribed_radius_m()
-                - body_radius_m;
-            if gap > *min + FAR_GAP_M {
-                continue;
-            }
-            let d = obb_distance_m(&body, &ob);
-            if d < *min {
-                *min = d;
-            }
-            if hit.is_none() && obb_intersects(&body, &ob) {
-                hit = Some(Collision {
-                    time_s: t_s,
-                    with: spec.label.clone(),
-                    ego_speed_mps: self.state.body.speed_mps(),
-                    relative_speed_mps: aes_core::math::hypot(evx - p.vx_mps, evy - p.vy_mps),
-                });
-            }
-        }
-        for (o, spec) in self.obstacles.iter().zip(&self.scenario.obstacles) {
-            let d = obb_distance_m(&body, &o.obb);
-            if d < self.tracker.min_obstacle {
-                self.tracker.min_obstacle = d;
-            }
-            if hit.is_none() && obb_intersects(&body, &o.obb) {
-                hit = Some(Collision {
-                    time_s: t_s,
-                    with: spec.label.clone(),
-                    ego_speed_mps: self.state.body.speed_mps(),
-                    relative_speed_mps: self.state.body.speed_mps(),
-                });
-            }
-        }
-        if self.tracker.collision.is_none() {
-            self.tracker.collision = hit;
-        }
-        let road = &self.scenario.road;
-        for (x, y) in body.corners() {
-            let rp = to_road(x, y, k);
-            let out = (rp.d_m - road.left_edge_m).max(road.right_edge_m - rp.d_m);
-            if out > self.tracker.max_departure {
-                self.tracker.max_departure = out;
-            }
-        }
-        let t = &mut self.tracker;
-        t.max_ay = t.max_ay.max(abs(self.outputs.lateral_accel_mps2));
-        t.max_decel = t.max_decel.max(-self.outputs.longitudinal_accel_mps2);
-        t.max_yaw_rate = t.max_yaw_rate.max(abs(self.state.body.yaw_rate_radps));
-        t.max_delta = t.max_delta.max(abs(self.state.road_wheel_angle_rad));
-    }
-
-    /// Logs one row for the current cycle with `request`.
-    fn log(&mut self, request: &ActuatorRequest, command: &PlantCommand) {
-        let b = &self.state.body;
-        let o = &self.outputs;
-        let rp = self.ego_road();
-        let k = self.scenario.road.curvature_per_m;
-        let mut row: Vec<(String, f64)> = vec![
-            ("time_s".into(), self.t_state_s),
-            ("ego.x_m".into(), b.x_m),
-            ("ego.y_m".into(), b.y_m),
-            ("ego.yaw_rad".into(), b.yaw_rad),
-            ("ego.vx_mps".into(), b.vx_mps),
-            ("ego.vy_mps".into(), b.vy_mps),
-            ("ego.speed_mps".into(), b.speed_mps()),
-            ("ego.yaw_rate_radps".into(), b.yaw_rate_radps),
-            ("ego.ax_mps2".into(), o.longitudinal_accel_mps2),
-            ("ego.ay_mps2".into(), o.lateral_accel_mps2),
-            ("ego.s_m".into(), rp.s_m),
-            ("ego.d_m".into(), rp.d_m),
-            (
-                "ego.heading_relative_rad".into(),
-                wrap_angle(b.yaw_rad - k * rp.s_m),
-            ),
-            ("steer.request_rad".into(), command.road_wheel_angle_rad),
-            ("steer.actual_rad".into(), self.state.road_wheel_angle_rad),
-            (
-                "steer.driver_rad".into(),
-                self.input.driver_road_wheel_angle_rad,
-            ),
-            ("yaw_moment_nm".into(), o.yaw_moment_nm),
-            (
-                "yaw_moment_longitudinal_nm".into(),
-                self.plant
-                    .model
-                    .longitudinal_yaw_moment_nm(o, self.state.road_wheel_angle_rad),
-            ),
-            (
-                "controller.intervening".into(),
-                if request.intervening { 1.0 } else { 0.0 },
-            ),
-        ];
-        for (i, w) in WHEEL_NAMES.iter().enumerate() {
-            let g = |a: &[f64; WHEELS]| a.get(i).copied().unwrap_or(f64::NAN);
-            row.push((format!("brake.{w}.request_nm"), g(&command.brake_torque_nm)));
-            row.push((
-                format!("brake.{w}.actuator_nm"),
-                g(&self.state.brake_torque_nm),
-            ));
-            row.push((
-                format!("brake.{w}.applied_nm"),
-                g(&self.state.applied_brake_torque_nm),
-            ));
-            row.push((format!("wheel.{w}.speed_radps"), g(&b.wheel_speed_radps)));
-            row.push((format!("wheel.{w}.slip_ratio"), g(&b.slip_ratio)));
-            row.push((format!("wheel.{w}.slip_angle_rad"), g(&o.slip_angle_rad)));
-            row.push((format!("tyre.{w}.fx_n"), g(&o.force_x_n)));
-            row.push((format!("tyre.{w}.fy_n"), g(&o.force_y_n)));
-            row.push((format!("tyre.{w}.fz_n"), g(&o.normal_load_n)));
-        }
-        let pose = self.ego_pose();
-        let body = ego_body_obb(&self.scenario.ego.vehicle, &pose);
-        for (i, m) in self.motions.iter().enumerate() {
-            let p = m.pose(k);
-            row.push((format!("target{i}.true.x_m"), p.x_m));
-            row.push((format!("target{i}.true.y_m"), p.y_m));
-            row.push((format!("target{i}.true.heading_rad"), p.heading_rad));
-            row.push((format!("target{i}.true.speed_mps"), m.speed_mps));
-            row.push((format!("target{i}.true.s_m"), m.s_m));
-            row.push((format!("target{i}.true.d_m"), m.d_m));
-            row.push((
-                format!("target{i}.distance_m"),
-                obb_distance_m(&body, &p.obb()),
-            ));
-            let vis = self.visible_now.get(i).copied().unwrap_or(false);
-            row.push((format!("target{i}.visible"), if vis { 1.0 } else { 0.0 }));
-            let seen = self.input.targets.iter().find(|s| s.id == i);
-            let v = |f: fn(&SensedTarget) -> f64| seen.map_or(f64::NAN, f);
-            row.push((format!("target{i}.seen.x_m"), v(|s| s.x_m)));
-            row.push((format!("target{i}.seen.y_m"), v(|s| s.y_m)));
-            row.push((format!("target{i}.seen.vx_mps"), v(|s| s.vx_mps)));
-            row.push((format!("target{i}.seen.vy_mps"), v(|s| s.vy_mps)));
-        }
-        for (name, value) in &request.status {
-            row.push((format!("status.{name}"), *value));
-        }
-        self.series.push_row(&row);
     }
 
     /// The plant command for `request` (driver steering when none).

@@ -1,0 +1,330 @@
+//! Scenario files (TOML): road, ego, driver, sensor, plant, targets, static
+//! obstacles, control mode and timing. `docs/scenarios.md` documents every
+//! field with its unit and default.
+//!
+//! Parsing is strict: unknown fields are refused (`deny_unknown_fields`),
+//! every error names the file and the field path (`a.toml: ego.speed_mps:
+//! invalid type: string "20 km/h", expected f64 (line 7, column 13)`), and
+//! every value is range-checked once after parsing. Nothing here panics.
+//!
+//! Positions are given in road (Frenet) coordinates — arc length `s_m` along
+//! the road's reference line and lateral offset `d_m` (left positive) — and
+//! headings relative to the road tangent, so a scenario reads the same on a
+//! straight and on a curved road. The world frame is the road-aligned frame
+//! at s = 0: the reference line starts at the origin heading along +X.
+//!
+//! | file            | what                                                 |
+//! |-----------------|------------------------------------------------------|
+//! | `mod.rs`        | [`Scenario`], parsing ([`Scenario::from_toml_str`])   |
+//! | `words.rs`      | control modes and target kinds: the core's words, the deprecated aliases |
+//! | `sections.rs`   | the file's sections (road, ego, driver, sensor, AEB, obstacles, targets) and their defaults |
+//! | `resolve.rs`    | vehicle presets and overrides, `[tuning]` overrides   |
+//! | `validate.rs`   | the range and consistency checks ([`Scenario::validate`]) |
+//! | `document.rs`   | edits of the TOML text that keep its comments         |
+
+mod document;
+mod resolve;
+mod sections;
+mod validate;
+mod words;
+
+use std::path::Path;
+
+use aes_core::Tuning;
+use serde::{Deserialize, Serialize};
+
+use crate::error::SimError;
+use crate::plant::PlantParams;
+use crate::toml_path;
+
+pub use document::toml_with_control_mode;
+pub use resolve::VEHICLE_PRESETS;
+use resolve::{resolve_tuning, resolve_vehicle};
+use sections::{yes, EgoFile};
+pub use sections::{Aeb, Change, Driver, Ego, Obstacle, Road, Sensor, TargetSpec, Trigger};
+use words::default_control_mode;
+pub use words::{
+    default_target_size_m, parse_target_kind, ControlMode, TargetKind, DEFAULT_CONTROL_MODE,
+    TARGET_KIND_ALIASES,
+};
+
+/// The file form of a scenario.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    name: String,
+    #[serde(default)]
+    description: String,
+    duration_s: f64,
+    #[serde(default = "default_control_mode")]
+    control_mode: ControlMode,
+    #[serde(default = "default_controller_rate")]
+    controller_rate_hz: f64,
+    #[serde(default = "default_plant_rate")]
+    plant_rate_hz: f64,
+    #[serde(default = "yes")]
+    stop_on_collision: bool,
+    road: Road,
+    ego: EgoFile,
+    #[serde(default)]
+    driver: Driver,
+    #[serde(default)]
+    sensor: Sensor,
+    #[serde(default)]
+    plant: PlantParams,
+    #[serde(default)]
+    aeb: Aeb,
+    #[serde(default)]
+    tuning: Option<toml::Table>,
+    #[serde(default)]
+    obstacles: Vec<Obstacle>,
+    #[serde(default)]
+    targets: Vec<TargetSpec>,
+}
+
+/// A parsed and validated scenario.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Scenario {
+    /// Name (the catalog key for catalog scenarios).
+    pub name: String,
+    /// One-line description.
+    pub description: String,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// How the AES may actuate. Default `combined`.
+    pub control_mode: ControlMode,
+    /// Controller (AES) cycle rate, Hz. Default 100.
+    pub controller_rate_hz: f64,
+    /// Plant integration rate, Hz (an integer multiple of the controller
+    /// rate). Default 1000.
+    pub plant_rate_hz: f64,
+    /// End the run at the first contact (no crash dynamics are modelled).
+    /// Default true.
+    pub stop_on_collision: bool,
+    /// The road.
+    pub road: Road,
+    /// The ego vehicle.
+    pub ego: Ego,
+    /// The driver.
+    pub driver: Driver,
+    /// The sensor.
+    pub sensor: Sensor,
+    /// Plant parameters (defaults of [`PlantParams`] plus the file's `[plant]`).
+    pub plant: PlantParams,
+    /// The AEB baseline.
+    pub aeb: Aeb,
+    /// The AES calibration ([`Tuning::standard`] plus the file's `[tuning]`).
+    pub tuning: Tuning,
+    /// Static obstacles.
+    pub obstacles: Vec<Obstacle>,
+    /// Targets.
+    pub targets: Vec<TargetSpec>,
+}
+
+fn default_controller_rate() -> f64 {
+    100.0
+}
+fn default_plant_rate() -> f64 {
+    1000.0
+}
+
+impl Scenario {
+    /// Parses and validates a scenario document; `file` names it in errors.
+    ///
+    /// # Errors
+    /// [`SimError::Scenario`] naming `file` and the field: TOML syntax,
+    /// missing field, wrong type, unknown field, or a value out of range.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<Self, SimError> {
+        let raw: ScenarioFile =
+            toml::from_str(text).map_err(|e| toml_path::to_sim_error(file, text, &e))?;
+        let vehicle = resolve_vehicle(file, raw.ego.vehicle.as_ref())?;
+        let tuning = resolve_tuning(file, raw.tuning.as_ref())?;
+        let mut obstacles = raw.obstacles;
+        for (i, o) in obstacles.iter_mut().enumerate() {
+            if o.label.is_empty() {
+                o.label = format!("obstacle{i}");
+            }
+        }
+        let mut targets = raw.targets;
+        for (i, t) in targets.iter_mut().enumerate() {
+            if t.label.is_empty() {
+                t.label = format!("target{i}");
+            }
+        }
+        let scenario = Self {
+            name: raw.name,
+            description: raw.description,
+            duration_s: raw.duration_s,
+            control_mode: raw.control_mode,
+            controller_rate_hz: raw.controller_rate_hz,
+            plant_rate_hz: raw.plant_rate_hz,
+            stop_on_collision: raw.stop_on_collision,
+            road: raw.road,
+            ego: Ego {
+                speed_mps: raw.ego.speed_mps,
+                s_m: raw.ego.s_m,
+                lateral_offset_m: raw.ego.lateral_offset_m,
+                heading_rad: raw.ego.heading_rad,
+                vehicle,
+            },
+            driver: raw.driver,
+            sensor: raw.sensor,
+            plant: raw.plant,
+            aeb: raw.aeb,
+            tuning,
+            obstacles,
+            targets,
+        };
+        scenario.validate(file)?;
+        Ok(scenario)
+    }
+
+    /// Reads, parses and validates a scenario file.
+    ///
+    /// # Errors
+    /// [`SimError::Io`] when the file cannot be read, else as
+    /// [`Self::from_toml_str`] with the file's name.
+    pub fn from_file(path: &Path) -> Result<Self, SimError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Io {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        Self::from_toml_str(&text, &file)
+    }
+
+    /// The same scenario with `mode` as its control mode (nothing else
+    /// changes: a valid scenario stays valid). For the document, see
+    /// [`toml_with_control_mode`].
+    #[must_use]
+    pub fn with_mode(&self, mode: ControlMode) -> Self {
+        let mut copy = self.clone();
+        copy.control_mode = mode;
+        copy
+    }
+
+    /// Number of plant steps per controller cycle.
+    #[must_use]
+    pub fn plant_steps_per_cycle(&self) -> usize {
+        let ratio = libm::round(self.plant_rate_hz / self.controller_rate_hz);
+        let mut n: usize = 1;
+        // Bounded: the ratio is validated to be at most 100.
+        while aes_core::math::to_f64(n) < ratio && n < 100 {
+            n = n.saturating_add(1);
+        }
+        n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use aes_core::Vehicle;
+
+    use super::*;
+
+    const MINIMAL: &str = "name = \"m\"\nduration_s = 1.0\n[road]\nleft_edge_m = 5.0\nright_edge_m = -2.0\n[ego]\nspeed_mps = 20\n";
+
+    #[test]
+    fn minimal_document_gets_the_documented_defaults() {
+        let s = Scenario::from_toml_str(MINIMAL, "m.toml").unwrap();
+        assert_eq!(s.control_mode, ControlMode::Combined);
+        assert!(
+            (s.controller_rate_hz - 100.0).abs() < 1e-12
+                && (s.plant_rate_hz - 1000.0).abs() < 1e-12
+        );
+        assert_eq!(s.plant_steps_per_cycle(), 10);
+        assert_eq!(s.ego.vehicle, Vehicle::passenger_car());
+        assert_eq!(s.tuning, Tuning::standard());
+        assert!((s.ego.speed_mps - 20.0).abs() < 1e-12);
+        assert!((s.road.friction_coefficient - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn vehicle_and_tuning_overrides_merge_onto_the_defaults() {
+        let doc = format!(
+            "{MINIMAL}vehicle = {{ preset = \"passenger_car\", mass_kg = 2000 }}\n[tuning]\ntte_factor = 0.7\n"
+        );
+        let s = Scenario::from_toml_str(&doc, "m.toml").unwrap();
+        assert!((s.ego.vehicle.mass_kg - 2000.0).abs() < 1e-12);
+        assert!((s.tuning.tte_factor - 0.7).abs() < 1e-12);
+        let bad = format!("{MINIMAL}[tuning]\ntte_factr = 0.7\n");
+        let e = Scenario::from_toml_str(&bad, "m.toml").unwrap_err();
+        assert_eq!(e.field(), "tuning.tte_factr");
+        let bad = format!("{MINIMAL}[tuning]\npaths_per_side = 0\n");
+        let e = Scenario::from_toml_str(&bad, "m.toml").unwrap_err();
+        assert_eq!(e.field(), "tuning.paths_per_side");
+        let bad = format!("{MINIMAL}vehicle = {{ mass_kg = 2000 }}\n");
+        let e = Scenario::from_toml_str(&bad, "m.toml").unwrap_err();
+        assert!(e.field().starts_with("ego.vehicle."), "{e}");
+    }
+
+    #[test]
+    fn the_mode_is_replaced_or_inserted_at_the_top_level() {
+        let text =
+            "# c\nname = \"x\"\ncontrol_mode = \"combined\" # keep?\n[road]\ncontrol_mode = 1\n";
+        let out = toml_with_control_mode(text, ControlMode::Braking);
+        assert_eq!(
+            out,
+            "# c\nname = \"x\"\ncontrol_mode = \"braking\"\n[road]\ncontrol_mode = 1\n"
+        );
+        let out = toml_with_control_mode("name = \"x\"\n[road]\n", ControlMode::Steering);
+        assert_eq!(out, "name = \"x\"\ncontrol_mode = \"steering\"\n[road]\n");
+        let out = toml_with_control_mode("name = \"x\"", ControlMode::Steering);
+        assert_eq!(out, "name = \"x\"\ncontrol_mode = \"steering\"\n");
+    }
+
+    #[test]
+    fn the_edited_document_parses_to_the_scenario_with_that_mode() {
+        for (name, text) in crate::catalog::catalog() {
+            let file = format!("{name}.toml");
+            let scenario = Scenario::from_toml_str(text, &file).unwrap();
+            for mode in ControlMode::VARIANTS {
+                let edited = toml_with_control_mode(text, *mode);
+                let parsed = Scenario::from_toml_str(&edited, &file).unwrap();
+                assert_eq!(parsed, scenario.with_mode(*mode), "{name} {mode}");
+                assert_eq!(edited.matches('#').count(), text.matches('#').count());
+            }
+        }
+    }
+
+    #[test]
+    fn target_kinds_are_the_core_words_and_the_old_words_are_aliases() {
+        let with_kind = |word: &str| {
+            format!("{MINIMAL}[[targets]]\nkind = \"{word}\"\ns_m = 30.0\nd_m = 0.0\n")
+        };
+        for (word, kind) in [
+            ("pedestrian", TargetKind::Pedestrian),
+            ("cyclist", TargetKind::Cyclist),
+            ("vehicle", TargetKind::Vehicle),
+            ("static", TargetKind::Static),
+            ("car", TargetKind::Vehicle),
+            ("object", TargetKind::Static),
+        ] {
+            let s = Scenario::from_toml_str(&with_kind(word), "m.toml").unwrap();
+            assert_eq!(s.targets[0].kind, kind, "{word}");
+        }
+        let e = Scenario::from_toml_str(&with_kind("dog"), "m.toml").unwrap_err();
+        assert_eq!(e.field(), "targets[0].kind");
+        let text = e.to_string();
+        assert!(
+            text.contains("`dog`") && text.contains("`vehicle`") && text.contains("`car`"),
+            "{text}"
+        );
+        // A resolved scenario writes the canonical word.
+        let s = Scenario::from_toml_str(&with_kind("car"), "m.toml").unwrap();
+        let value = toml::Value::try_from(&s).unwrap();
+        assert_eq!(value["targets"][0]["kind"].as_str(), Some("vehicle"));
+        assert_eq!(value["control_mode"].as_str(), Some("combined"));
+    }
+
+    #[test]
+    fn driver_profile_interpolates() {
+        let d = Driver {
+            steering_wheel_angle_rad: 0.0,
+            steering_wheel_profile: vec![[1.0, 0.0], [2.0, 1.0]],
+        };
+        assert!((d.steering_wheel_angle_at(0.0)).abs() < 1e-12);
+        assert!((d.steering_wheel_angle_at(1.5) - 0.5).abs() < 1e-12);
+        assert!((d.steering_wheel_angle_at(9.0) - 1.0).abs() < 1e-12);
+    }
+}
