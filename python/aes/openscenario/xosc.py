@@ -106,13 +106,13 @@ _KIND_OF_CATEGORY = {
     "wheelchair": "pedestrian",
     "animal": "pedestrian",
     "bicycle": "cyclist",
-    "motorbike": "car",
-    "car": "car",
-    "van": "car",
-    "truck": "car",
-    "bus": "car",
-    "trailer": "car",
-    "semitrailer": "car",
+    "motorbike": "vehicle",
+    "car": "vehicle",
+    "van": "vehicle",
+    "truck": "vehicle",
+    "bus": "vehicle",
+    "trailer": "vehicle",
+    "semitrailer": "vehicle",
 }
 
 
