@@ -357,7 +357,7 @@ def main(argv: list[str] | None = None) -> int:
     w("| | paper | ours | |")
     w("|---|---|---|---|")
     w(f"| AES | avoids the pedestrian | {outcome(mc)} | {holds(not mc['collision'])} |")
-    w(f"| AEB only ({PAPER['aeb_decel_mps2']:g} m/s²) | \"impossible to avoid\" | {aeb_text(mc)} | {holds(bool(mc['aeb_baseline_collision']))} |")
+    w(f"| AEB only (≤ {PAPER['aeb_decel_mps2']:g} m/s², at the last moment) | \"impossible to avoid\" | {aeb_text(mc)} | {holds(bool(mc['aeb_baseline_collision']))} |")
     w(
         f"| side | \"passing the crossing pedestrian on the right\" | evades {mc['evasion_side']}; passes {mc['pass_side']} of the pedestrian"
         f" (behind it, the side it came from, when right) | {holds(mc['pass_side'] == 'right')} |"
