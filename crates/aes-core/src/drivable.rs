@@ -164,10 +164,14 @@ impl DrivableSpace {
         let mut strips = Vec::new();
         let mut free = Vec::new();
         // Capacity ≥ 1: cannot fail.
-        let _ = free.push(FreeInterval {
+        free.push(FreeInterval {
             s_min_m: -REAR_EXTENT_M,
             s_max_m: length_m,
-        });
+        })
+        .map_err(|_| AesError::CapacityExceeded {
+            what: "free intervals",
+            capacity: MAX_FREE_INTERVALS_PER_STRIP,
+        })?;
         let mut i = 0_usize;
         loop {
             let d_lo = right_limit_m + to_f64(i) * strip_width_m;

@@ -331,8 +331,11 @@ pub fn evaluate_paths(
     let fill = |buffer: &mut Vec<TargetInstant, MAX_TARGETS>, t: f64, h: f64| {
         buffer.clear();
         for tracked in targets.iter() {
-            // Capacity: a TargetSet holds at most MAX_TARGETS.
-            let _ = buffer.push(TargetInstant::new(tracked, t, h));
+            // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
+            // stops early.
+            if buffer.push(TargetInstant::new(tracked, t, h)).is_err() {
+                break;
+            }
         }
     };
     // Bounded: a grid has at most MAX_COARSE_SAMPLES instants.
@@ -558,7 +561,7 @@ mod tests {
                 DrivableSpace::new(left, right, 0.5, 120.0, input.road_curvature_per_m).unwrap();
             if case % 3 == 0 {
                 let s0 = rng.random_range(10.0..60.0);
-                let _ = drivable.block(s0, s0 + 10.0, left - 1.0, left);
+                drivable.block(s0, s0 + 10.0, left - 1.0, left).unwrap();
             }
             let mut targets = TargetSet::new();
             for i in 0..(case % 17) {

@@ -115,20 +115,19 @@ impl Tuning {
     #[must_use]
     pub fn standard() -> Self {
         let mut table = Vec::new();
-        // Capacity 8 > 3 points: these pushes cannot fail; ignore the results
-        // rather than unwrap (the core has no panics).
-        let _ = table.push(LateralAccelPoint {
-            speed_mps: 10.0,
-            lateral_accel_mps2: 9.0,
-        });
-        let _ = table.push(LateralAccelPoint {
-            speed_mps: 20.0,
-            lateral_accel_mps2: 8.0,
-        });
-        let _ = table.push(LateralAccelPoint {
-            speed_mps: 40.0,
-            lateral_accel_mps2: 6.0,
-        });
+        for (speed_mps, lateral_accel_mps2) in [(10.0, 9.0), (20.0, 8.0), (40.0, 6.0)] {
+            // Capacity 8 > 3 points: never full (a full table would stop
+            // here and `validate` still checks what it holds).
+            if table
+                .push(LateralAccelPoint {
+                    speed_mps,
+                    lateral_accel_mps2,
+                })
+                .is_err()
+            {
+                break;
+            }
+        }
         Self {
             prebrake_time_s: 0.2,
             use_prebraking: false,

@@ -431,12 +431,17 @@ pub fn check_path(
         let tau = t - start;
         instants.clear();
         for tracked in targets.iter() {
-            // Capacity: a TargetSet holds at most MAX_TARGETS.
-            let _ = instants.push(TargetInstant::new(tracked, tau, h));
+            // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
+            // stops early.
+            if instants.push(TargetInstant::new(tracked, tau, h)).is_err() {
+                break;
+            }
         }
         let (hit, nearest) = check_sample(&bare, &ego, &instants, &mut result.counts);
-        // Capacity: the grid has at most MAX_COARSE_SAMPLES samples.
-        let _ = result.min_distance_per_sample_m.push(nearest);
+        // Capacity: the grid has at most MAX_COARSE_SAMPLES samples, so the
+        // record is complete (were it full, the sample would still be
+        // checked, only its distance not recorded).
+        result.min_distance_per_sample_m.push(nearest).ok();
         if nearest < result.min_distance_m {
             result.min_distance_m = nearest;
         }

@@ -618,7 +618,7 @@ impl Pass<'_> {
     fn scan(&mut self, a: Point, b: Point) {
         let mut index = a.index.saturating_add(1);
         while index < b.index && !self.done() {
-            let _ = self.evaluate(index);
+            self.evaluate(index);
             index = index.saturating_add(1);
         }
     }
@@ -734,7 +734,7 @@ pub(crate) fn presample(
             // if it did, every remaining presample is evaluated.
             let mut rest = at.saturating_add(1);
             while rest <= last && !pass.done() {
-                let _ = pass.evaluate(rest);
+                pass.evaluate(rest);
                 rest = rest.saturating_add(1);
             }
             break;
