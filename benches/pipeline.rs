@@ -32,7 +32,7 @@ use aes_core::selection::{monitor_active, resample_fine_into, select_path, FineP
 use aes_core::state_machine::{
     AesState, Events, StateMachine, StateMachineConfig, StateMachineState,
 };
-use aes_core::trigger::{time_to_collision_s, time_to_evade_s, trigger_decision};
+use aes_core::trigger::{time_to_collision_s, time_to_evade_s, trigger_decision, TtcInput};
 use aes_core::{Tuning, Vehicle};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
@@ -122,11 +122,7 @@ fn bench_stages(c: &mut Criterion) {
             time_to_collision_s(
                 &vehicle,
                 &tuning,
-                black_box(20.0),
-                0.0,
-                0.0,
-                0.0,
-                0.0,
+                &TtcInput::constant_speed(black_box(20.0), 0.0),
                 black_box(&s.targets),
             )
         })

@@ -14,7 +14,7 @@ use aes_bench::{plan_input, regulating_aes, scene, warmed_up_aes, Scene};
 use aes_core::aes::StepInput;
 use aes_core::planner::{plan_paths, PathSet};
 use aes_core::ranking::{evaluate_paths, PathEvaluation};
-use aes_core::trigger::time_to_collision_s;
+use aes_core::trigger::{time_to_collision_s, TtcInput};
 use aes_core::{Tuning, Vehicle};
 
 fn main() {
@@ -61,11 +61,7 @@ fn main() {
                 checksum += time_to_collision_s(
                     &vehicle,
                     &tuning,
-                    black_box(20.0),
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
+                    &TtcInput::constant_speed(black_box(20.0), 0.0),
                     &s.targets,
                 );
             }

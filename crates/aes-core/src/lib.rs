@@ -30,6 +30,8 @@
 pub mod aes;
 pub mod capability;
 pub mod collision;
+pub mod conditioning;
+pub mod config;
 pub mod control;
 pub mod drivable;
 pub mod error;
@@ -42,6 +44,7 @@ pub mod ranking;
 pub mod road;
 pub mod selection;
 pub mod state_machine;
+pub mod step_io;
 pub mod target;
 pub mod trigger;
 pub mod tuning;

@@ -5,6 +5,13 @@
 //! [`crate::AesError::CapacityExceeded`], never silent truncation. Every loop
 //! in the core is bounded by one of these numbers (or a product of them).
 
+/// Largest speed, m/s, anywhere in the core: the ego's measured speed
+/// (`ego.speed_mps`, the capability input) and a plausible target's speed
+/// lie in [0, `MAX_SPEED_MPS`].
+pub const MAX_SPEED_MPS: f64 = 100.0;
+/// The message of a speed outside [0, [`MAX_SPEED_MPS`]].
+pub const SPEED_RANGE_EXPECTED: &str = "must be in [0, 100] m/s";
+
 /// Breakpoints t0…t9 of one evasive path (paper §IV-B).
 pub const BREAKPOINTS: usize = 10;
 /// Most paths planned per side (the paper's `n_tot`).

@@ -19,14 +19,40 @@ use crate::vehicle::Vehicle;
 /// cost is never selected.
 #[must_use]
 pub fn select_path(evals: &[PathEvaluation]) -> Option<usize> {
+    lowest_cost(evals.iter().map(|e| (e.feasible, e.cost)))
+}
+
+/// [`select_path`] among the paths the motion controller can be given: a
+/// feasible path is selectable only when its fine resampling at
+/// `fine_dt_s` fits [`MAX_FINE_SAMPLES`] (t9 ≤ 10.23 s at 0.01 s). A longer
+/// one (very low μ at high speed) would start a regulation that commands
+/// nothing and aborts as a malfunction the next cycle. `evals` and `paths`
+/// are in the same order (extra entries of either are not selectable).
+#[must_use]
+pub fn select_controllable_path(
+    evals: &[PathEvaluation],
+    paths: &[Path],
+    fine_dt_s: f64,
+) -> Option<usize> {
+    lowest_cost(evals.iter().zip(paths).map(|(e, path)| {
+        let fits = path
+            .sample_count(fine_dt_s)
+            .is_some_and(|n| n <= MAX_FINE_SAMPLES);
+        (e.feasible && fits, e.cost)
+    }))
+}
+
+/// Index of the lowest cost among the feasible (`true`) entries; ties go to
+/// the lowest index; a NaN cost is never selected.
+fn lowest_cost(entries: impl Iterator<Item = (bool, f64)>) -> Option<usize> {
     let mut best: Option<(usize, f64)> = None;
-    for (index, e) in evals.iter().enumerate() {
-        if !e.feasible || e.cost.is_nan() {
+    for (index, (feasible, cost)) in entries.enumerate() {
+        if !feasible || cost.is_nan() {
             continue;
         }
         match best {
-            Some((_, cost)) if !(e.cost < cost) => {}
-            _ => best = Some((index, e.cost)),
+            Some((_, best_cost)) if !(cost < best_cost) => {}
+            _ => best = Some((index, cost)),
         }
     }
     best.map(|(index, _)| index)

@@ -29,14 +29,23 @@
 //! 6. In InRegulation: `!perception_ok` → stay, continue open loop on the
 //!    last verified path, no replanning (bounded in time by
 //!    [`StateMachine::step`]; [`update`] alone never ends it).
-//! 7. In InRegulation: `!active_path_valid` → replan (stay, `replan`) if
-//!    `replan_feasible`, else Aborted.
+//! 7. In InRegulation, the check of the active path ([`Check`]):
+//!    - `Failed` → replan (stay, `replan`) if the replan `Passed`, else
+//!      Aborted (a replan that `Failed` or was `NotChecked` is no path),
+//!    - `NotChecked` → Aborted as a malfunction: with perception working
+//!      and the manoeuvre not complete the path must be checked every cycle;
+//!      a cycle that did not check it cannot vouch for it,
+//!    - `Passed` → stay.
 //! 8. Outside InRegulation: `!perception_ok` or `!targets_available` →
 //!    Standby (from Monitoring and Warning; Standby stays).
 //! 9. Outside InRegulation: `system_error` or `malfunction` → no warning and
 //!    no regulation (Warning falls back to Monitoring).
 //! 10. Monitoring / Warning: the trigger decision,
-//!     - `Regulation` with a feasible path → InRegulation,
+//!     - not evaluated (`trigger` is `None`) → Monitoring as a system error:
+//!       no warning and no regulation without a trigger decision,
+//!     - `Regulation` with a feasible path (`feasible_path` `Passed`; a
+//!       path search that `Failed` or was `NotChecked` is no path) →
+//!       InRegulation,
 //!     - `TooLate` with a feasible (verified collision-free) path →
 //!       InRegulation; without → Warning, reported as too late,
 //!     - `Regulation` without a feasible path → Warning,
@@ -49,6 +58,8 @@
 //! trigger in Standby, where no paths are planned, or `targets_available`
 //! during a manoeuvre, whose path stays verified until the path check says
 //! otherwise).
+
+use serde::{Deserialize, Serialize};
 
 use crate::error::{check_range, AesError};
 use crate::math::steps_in;
@@ -102,9 +113,51 @@ impl AesState {
     }
 }
 
+/// The outcome of a check that may not have run this cycle. A check that did
+/// not run is never read as passed: the state machine handles
+/// [`Check::NotChecked`] explicitly (module docs, priorities 7 and 10).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Check {
+    /// The check did not run this cycle (its inputs were missing or the
+    /// state does not run it).
+    #[default]
+    NotChecked,
+    /// The check ran and passed.
+    Passed,
+    /// The check ran and failed.
+    Failed,
+}
+
+impl Check {
+    /// `Passed` for `true`, `Failed` for `false`: the outcome of a check that
+    /// ran.
+    #[must_use]
+    pub const fn from_outcome(passed: bool) -> Self {
+        if passed {
+            Self::Passed
+        } else {
+            Self::Failed
+        }
+    }
+
+    /// The check ran and passed.
+    #[must_use]
+    pub const fn passed(self) -> bool {
+        matches!(self, Self::Passed)
+    }
+
+    /// The check ran and failed.
+    #[must_use]
+    pub const fn failed(self) -> bool {
+        matches!(self, Self::Failed)
+    }
+}
+
 /// Everything the state control looks at in one cycle. Each field is a
 /// plain fact computed by another block; none is latched here (see
-/// [`StateMachine::step`] for the latches).
+/// [`StateMachine::step`] for the latches). The checks of the pipeline's
+/// phases are [`Check`]s and the trigger an `Option`: a check that did not
+/// run says so.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct Events {
     /// The AES function is switched on (HMI / vehicle configuration).
@@ -129,15 +182,18 @@ pub struct Events {
     /// At least one target is within `tuning.max_target_range_m`.
     pub targets_available: bool,
     /// The evasive trigger of this cycle ([`crate::trigger::trigger_decision`]
-    /// with the TTE of the selected path).
-    pub trigger: TriggerDecision,
-    /// A selected path exists: drivable and collision free this cycle.
-    pub feasible_path: bool,
-    /// In regulation: the path being driven still passes the drivable-space
-    /// and collision checks.
-    pub active_path_valid: bool,
-    /// In regulation: replanning from the current state found a feasible path.
-    pub replan_feasible: bool,
+    /// with the TTE of the selected path); `None` when it was not evaluated
+    /// (no planning this cycle).
+    pub trigger: Option<TriggerDecision>,
+    /// The path search of this cycle: `Passed` when a path was selected
+    /// (drivable and collision free), `Failed` when none was feasible.
+    pub feasible_path: Check,
+    /// In regulation: the path being driven still passes (`Passed`) or fails
+    /// the drivable-space and collision checks.
+    pub active_path: Check,
+    /// In regulation: replanning from the current state found (`Passed`) or
+    /// did not find a feasible path.
+    pub replan: Check,
     /// In regulation: the manoeuvre is complete (end of the path, t9 reached).
     pub manoeuvre_complete: bool,
     /// The driver acts (steering torque, brake or accelerator beyond the
@@ -146,9 +202,11 @@ pub struct Events {
 }
 
 impl Events {
-    /// A quiet, healthy cycle: enabled, perception working, targets in range,
-    /// a feasible path, no threat, no fault. Tests and callers start here
-    /// and change the fields that differ.
+    /// A quiet, healthy cycle in which no check ran: enabled, perception
+    /// working, targets in range, no fault, the trigger not evaluated and
+    /// every [`Check`] `NotChecked` (a cycle that has not run the checks
+    /// says so; it never reads as "fine"). Tests and callers start here and
+    /// set the checks that ran.
     #[must_use]
     pub const fn nominal() -> Self {
         Self {
@@ -159,10 +217,10 @@ impl Events {
             malfunction: false,
             perception_ok: true,
             targets_available: true,
-            trigger: TriggerDecision::None,
-            feasible_path: true,
-            active_path_valid: true,
-            replan_feasible: true,
+            trigger: None,
+            feasible_path: Check::NotChecked,
+            active_path: Check::NotChecked,
+            replan: Check::NotChecked,
             manoeuvre_complete: false,
             driver_override: false,
         }
@@ -333,17 +391,16 @@ pub fn update(state: AesState, events: &Events) -> Transition {
                     to(S::InRegulation, reason)
                 }
             };
+            let feasible = events.feasible_path.passed();
             match events.trigger {
-                TriggerDecision::Regulation if events.feasible_path => {
-                    regulate(R::RegulationTriggered)
-                }
-                TriggerDecision::Regulation => to(S::Warning, R::NoFeasiblePath),
-                TriggerDecision::TooLate if events.feasible_path => {
-                    regulate(R::LateRegulationTriggered)
-                }
-                TriggerDecision::TooLate => to(S::Warning, R::TooLate),
-                TriggerDecision::Warning => to(S::Warning, R::WarningTriggered),
-                TriggerDecision::None => {
+                // No decision: no warning and no regulation.
+                None => to(S::Monitoring, R::SystemError),
+                Some(TriggerDecision::Regulation) if feasible => regulate(R::RegulationTriggered),
+                Some(TriggerDecision::Regulation) => to(S::Warning, R::NoFeasiblePath),
+                Some(TriggerDecision::TooLate) if feasible => regulate(R::LateRegulationTriggered),
+                Some(TriggerDecision::TooLate) => to(S::Warning, R::TooLate),
+                Some(TriggerDecision::Warning) => to(S::Warning, R::WarningTriggered),
+                Some(TriggerDecision::None) => {
                     if state == S::Warning {
                         to(S::Monitoring, R::TtcRecovered)
                     } else {
@@ -371,19 +428,22 @@ fn in_regulation(events: &Events) -> Transition {
         return to(S::Monitoring, R::ManoeuvreComplete);
     }
     if !events.perception_ok {
-        // The path checks need perception: neither `active_path_valid` nor
-        // `replan_feasible` can be trusted. Keep the last verified path.
+        // The path checks need perception: neither `active_path` nor
+        // `replan` can be trusted. Keep the last verified path.
         return to(S::InRegulation, R::PerceptionLostContinuing);
     }
-    if !events.active_path_valid {
-        if events.replan_feasible {
+    match events.active_path {
+        Check::Passed => to(S::InRegulation, R::Regulating),
+        Check::Failed if events.replan.passed() => {
             let mut t = to(S::InRegulation, R::Replanned);
             t.replan = true;
-            return t;
+            t
         }
-        return to(S::Aborted, R::NoFeasibleReplan);
+        Check::Failed => to(S::Aborted, R::NoFeasibleReplan),
+        // Perception works and the manoeuvre runs, yet its path was not
+        // checked: nothing vouches for it.
+        Check::NotChecked => to(S::Aborted, R::Malfunction),
     }
-    to(S::InRegulation, R::Regulating)
 }
 
 /// Timing of [`StateMachine`], in seconds (validated, converted to ticks once).
@@ -446,6 +506,51 @@ impl StateMachineConfig {
             }
         }
         Ok(())
+    }
+}
+
+/// The calibration of [`StateMachine`] that does not depend on the cycle
+/// time: the [`StateMachineConfig`] of a cycle of `cycle_dt_s` is
+/// [`StateMachineTiming::at_cycle`] (the `state_machine` section of
+/// [`crate::aes::AesConfig`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StateMachineTiming {
+    /// Time Aborted is shown before re-initialising to Standby, s
+    /// ([`StateMachineConfig::abort_hold_s`]).
+    pub abort_hold_s: f64,
+    /// Longest perception loss during a manoeuvre bridged by driving the last
+    /// verified path, s ([`StateMachineConfig::perception_loss_tolerance_s`]).
+    pub perception_loss_tolerance_s: f64,
+}
+
+impl Default for StateMachineTiming {
+    fn default() -> Self {
+        Self::standard()
+    }
+}
+
+impl StateMachineTiming {
+    /// The timing of [`StateMachineConfig::standard`]: Aborted shown for
+    /// 1 s, perception losses up to 0.3 s bridged.
+    #[must_use]
+    pub const fn standard() -> Self {
+        let c = StateMachineConfig::standard(0.01);
+        Self {
+            abort_hold_s: c.abort_hold_s,
+            perception_loss_tolerance_s: c.perception_loss_tolerance_s,
+        }
+    }
+
+    /// The configuration for a cycle of `cycle_dt_s` (validated by
+    /// [`StateMachine::new`]).
+    #[must_use]
+    pub const fn at_cycle(&self, cycle_dt_s: f64) -> StateMachineConfig {
+        StateMachineConfig {
+            cycle_dt_s,
+            abort_hold_s: self.abort_hold_s,
+            perception_loss_tolerance_s: self.perception_loss_tolerance_s,
+        }
     }
 }
 

@@ -40,9 +40,8 @@
 use heapless::Vec;
 use serde::{Deserialize, Serialize};
 
-use crate::collision::swept_body::MotionBound;
 use crate::error::{check_finite, check_non_negative, AesError};
-use crate::geometry::Obb;
+use crate::geometry::{MotionBound, Obb};
 use crate::limits::{MAX_PREDICTED_POINTS, MAX_TARGETS};
 use crate::math::{abs, hypot, sin, sin_cos, wrap_angle};
 use crate::road::sinc;

@@ -235,6 +235,38 @@ pub fn no_intervention_path(
     Path::from_breakpoints(side, breakpoints, heading_rad, road_curvature_per_m)
 }
 
+/// The ego state the no-intervention prediction of
+/// [`time_to_collision_s`] starts from, in the road-aligned frame at the
+/// ego's current position (the frame of the targets).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct TtcInput {
+    /// Longitudinal speed, m/s.
+    pub speed_mps: f64,
+    /// Yaw rate, rad/s (positive to the left).
+    pub yaw_rate_radps: f64,
+    /// The ego's heading relative to the road, rad.
+    pub heading_rad: f64,
+    /// Road curvature at the ego, 1/m.
+    pub road_curvature_per_m: f64,
+    /// Longitudinal acceleration, m/s² (0: the classical constant-speed TTC).
+    pub accel_x_mps2: f64,
+}
+
+impl TtcInput {
+    /// Constant speed `speed_mps` and curvature ψ̇/v on a straight road,
+    /// aligned with it.
+    #[must_use]
+    pub const fn constant_speed(speed_mps: f64, yaw_rate_radps: f64) -> Self {
+        Self {
+            speed_mps,
+            yaw_rate_radps,
+            heading_rad: 0.0,
+            road_curvature_per_m: 0.0,
+            accel_x_mps2: 0.0,
+        }
+    }
+}
+
 /// Time to collision, s: the time until the ego, continuing without
 /// intervention ([`no_intervention_path`]: current speed and acceleration,
 /// constant curvature ψ̇/v), first touches any target, with the ego body
@@ -265,10 +297,9 @@ pub fn no_intervention_path(
 /// as touching (TTC = 0).
 ///
 /// Frame: the road-aligned frame at the ego's current position
-/// ([`crate::road`]), the frame of `targets`; `heading_rad` is the ego's
-/// heading relative to the road. Inputs: speed m/s, yaw rate rad/s (positive
-/// to the left), road curvature 1/m, `accel_x_mps2` m/s² (0 for the
-/// classical constant-speed TTC). Targets are predicted from τ = 0 = now.
+/// ([`crate::road`]), the frame of `targets`; the ego state is a
+/// [`TtcInput`] (`heading_rad` relative to the road, `accel_x_mps2` 0 for
+/// the classical constant-speed TTC). Targets are predicted from τ = 0 = now.
 ///
 /// Never NaN: a non-finite ego state returns +∞ (no evidence of a threat;
 /// the caller must report the invalid ego state as a system error, which
@@ -279,15 +310,10 @@ pub fn no_intervention_path(
 /// # Errors
 /// None; infallible.
 #[must_use]
-#[allow(clippy::too_many_arguments)] // the ego state, one scalar per quantity
 pub fn time_to_collision_s(
     vehicle: &Vehicle,
     tuning: &Tuning,
-    speed_mps: f64,
-    yaw_rate_radps: f64,
-    heading_rad: f64,
-    road_curvature_per_m: f64,
-    accel_x_mps2: f64,
+    ego: &TtcInput,
     targets: &TargetSet,
 ) -> f64 {
     if targets.is_empty() {
@@ -296,11 +322,11 @@ pub fn time_to_collision_s(
     let horizon_s = ttc_horizon_s(tuning);
     let Ok(path) = no_intervention_path(
         tuning,
-        speed_mps,
-        yaw_rate_radps,
-        heading_rad,
-        road_curvature_per_m,
-        accel_x_mps2,
+        ego.speed_mps,
+        ego.yaw_rate_radps,
+        ego.heading_rad,
+        ego.road_curvature_per_m,
+        ego.accel_x_mps2,
         horizon_s,
     ) else {
         return f64::INFINITY;
@@ -533,11 +559,10 @@ mod tests {
         time_to_collision_s(
             &V,
             &Tuning::standard(),
-            speed,
-            0.0,
-            0.0,
-            0.0,
-            accel,
+            &TtcInput {
+                accel_x_mps2: accel,
+                ..TtcInput::constant_speed(speed, 0.0)
+            },
             targets,
         )
     }
@@ -658,10 +683,32 @@ mod tests {
         // curvature uses max(v, min_speed) and the TTC stays finite and close
         // to the straight-line value.
         let targets = set(&[Target::stationary(reach + 1.0 + 0.5, 0.0, 0.0, 1.0, 2.0)]);
-        let ttc = time_to_collision_s(&V, &tuning, 0.5, 0.2, 0.0, 0.0, 0.0, &targets);
+        let ttc = time_to_collision_s(
+            &V,
+            &tuning,
+            &TtcInput {
+                speed_mps: 0.5,
+                yaw_rate_radps: 0.2,
+                heading_rad: 0.0,
+                road_curvature_per_m: 0.0,
+                accel_x_mps2: 0.0,
+            },
+            &targets,
+        );
         assert!(ttc.is_finite() && ttc > 1.5 && ttc <= 2.0 + 1e-9, "{ttc}");
         // Standing still, object ahead: never reached.
-        let ttc = time_to_collision_s(&V, &tuning, 0.0, 0.3, 0.0, 0.0, 0.0, &targets);
+        let ttc = time_to_collision_s(
+            &V,
+            &tuning,
+            &TtcInput {
+                speed_mps: 0.0,
+                yaw_rate_radps: 0.3,
+                heading_rad: 0.0,
+                road_curvature_per_m: 0.0,
+                accel_x_mps2: 0.0,
+            },
+            &targets,
+        );
         assert_eq!(ttc, f64::INFINITY);
         // Standing still, a car approaching head-on at 5 m/s: finite.
         let oncoming = Target {
@@ -675,7 +722,18 @@ mod tests {
             accel_mps2: 0.0,
             kind: TargetKind::Vehicle,
         };
-        let ttc = time_to_collision_s(&V, &tuning, 0.0, 0.0, 0.0, 0.0, 0.0, &set(&[oncoming]));
+        let ttc = time_to_collision_s(
+            &V,
+            &tuning,
+            &TtcInput {
+                speed_mps: 0.0,
+                yaw_rate_radps: 0.0,
+                heading_rad: 0.0,
+                road_curvature_per_m: 0.0,
+                accel_x_mps2: 0.0,
+            },
+            &set(&[oncoming]),
+        );
         assert_brackets(ttc, 20.0 / 5.0);
     }
 
@@ -695,7 +753,18 @@ mod tests {
             1.0,
             1.0,
         );
-        let ttc = time_to_collision_s(&V, &tuning, v, yaw, 0.0, 0.0, 0.0, &set(&[on_arc]));
+        let ttc = time_to_collision_s(
+            &V,
+            &tuning,
+            &TtcInput {
+                speed_mps: v,
+                yaw_rate_radps: yaw,
+                heading_rad: 0.0,
+                road_curvature_per_m: 0.0,
+                accel_x_mps2: 0.0,
+            },
+            &set(&[on_arc]),
+        );
         let reach = V.cog_to_front_bumper_m() + tuning.safety_margin_m + 0.5;
         assert!(ttc.is_finite());
         // Arc length to contact ≈ s − reach (the front corner arrives a little
@@ -705,7 +774,18 @@ mod tests {
             "{ttc}"
         );
         let straight = Target::stationary(s, 0.0, 0.0, 1.0, 1.0);
-        let ttc = time_to_collision_s(&V, &tuning, v, yaw, 0.0, 0.0, 0.0, &set(&[straight]));
+        let ttc = time_to_collision_s(
+            &V,
+            &tuning,
+            &TtcInput {
+                speed_mps: v,
+                yaw_rate_radps: yaw,
+                heading_rad: 0.0,
+                road_curvature_per_m: 0.0,
+                accel_x_mps2: 0.0,
+            },
+            &set(&[straight]),
+        );
         assert_eq!(ttc, f64::INFINITY);
     }
 
@@ -730,23 +810,78 @@ mod tests {
         let t = Tuning::standard();
         for bad in [f64::NAN, f64::INFINITY] {
             assert_eq!(
-                time_to_collision_s(&V, &t, bad, 0.0, 0.0, 0.0, 0.0, &targets),
+                time_to_collision_s(
+                    &V,
+                    &t,
+                    &TtcInput {
+                        speed_mps: bad,
+                        yaw_rate_radps: 0.0,
+                        heading_rad: 0.0,
+                        road_curvature_per_m: 0.0,
+                        accel_x_mps2: 0.0
+                    },
+                    &targets
+                ),
                 f64::INFINITY
             );
             assert_eq!(
-                time_to_collision_s(&V, &t, 10.0, bad, 0.0, 0.0, 0.0, &targets),
+                time_to_collision_s(
+                    &V,
+                    &t,
+                    &TtcInput {
+                        speed_mps: 10.0,
+                        yaw_rate_radps: bad,
+                        heading_rad: 0.0,
+                        road_curvature_per_m: 0.0,
+                        accel_x_mps2: 0.0
+                    },
+                    &targets
+                ),
                 f64::INFINITY
             );
             assert_eq!(
-                time_to_collision_s(&V, &t, 10.0, 0.0, bad, 0.0, 0.0, &targets),
+                time_to_collision_s(
+                    &V,
+                    &t,
+                    &TtcInput {
+                        speed_mps: 10.0,
+                        yaw_rate_radps: 0.0,
+                        heading_rad: bad,
+                        road_curvature_per_m: 0.0,
+                        accel_x_mps2: 0.0
+                    },
+                    &targets
+                ),
                 f64::INFINITY
             );
             assert_eq!(
-                time_to_collision_s(&V, &t, 10.0, 0.0, 0.0, bad, 0.0, &targets),
+                time_to_collision_s(
+                    &V,
+                    &t,
+                    &TtcInput {
+                        speed_mps: 10.0,
+                        yaw_rate_radps: 0.0,
+                        heading_rad: 0.0,
+                        road_curvature_per_m: bad,
+                        accel_x_mps2: 0.0
+                    },
+                    &targets
+                ),
                 f64::INFINITY
             );
             assert_eq!(
-                time_to_collision_s(&V, &t, 10.0, 0.0, 0.0, 0.0, bad, &targets),
+                time_to_collision_s(
+                    &V,
+                    &t,
+                    &TtcInput {
+                        speed_mps: 10.0,
+                        yaw_rate_radps: 0.0,
+                        heading_rad: 0.0,
+                        road_curvature_per_m: 0.0,
+                        accel_x_mps2: bad
+                    },
+                    &targets
+                ),
                 f64::INFINITY
             );
         }

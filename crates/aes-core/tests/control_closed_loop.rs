@@ -818,7 +818,8 @@ fn steering_is_angle_and_rate_limited() {
     // measured angle: then the actuator never exceeds its rate R, and the
     // command never exceeds the angle limit.
     let v = Vehicle::passenger_car();
-    let ctrl = MotionController::try_new(&v, &Tuning::standard()).unwrap();
+    let tuning = Tuning::standard();
+    let ctrl = MotionController::try_new(&v, &tuning).unwrap();
     let path = lane_change(20.0, 0.0, 3.0, 0.01);
     let mut input = base_input(&path);
     input.mode = ControlMode::Steering;
@@ -847,7 +848,8 @@ fn steering_is_angle_and_rate_limited() {
 #[test]
 fn faulty_actuators_get_zero_commands_and_the_other_takes_over() {
     let v = Vehicle::passenger_car();
-    let ctrl = MotionController::try_new(&v, &Tuning::standard()).unwrap();
+    let tuning = Tuning::standard();
+    let ctrl = MotionController::try_new(&v, &tuning).unwrap();
     let path = lane_change(20.0, 0.0, 3.0, 0.01);
     let mut input = base_input(&path);
     input.driver_steering_angle_rad = 0.02;
@@ -877,7 +879,8 @@ fn faulty_actuators_get_zero_commands_and_the_other_takes_over() {
 #[test]
 fn invalid_inputs_hold_the_steering_and_release_the_brakes() {
     let v = Vehicle::passenger_car();
-    let ctrl = MotionController::try_new(&v, &Tuning::standard()).unwrap();
+    let tuning = Tuning::standard();
+    let ctrl = MotionController::try_new(&v, &tuning).unwrap();
     let path = lane_change(20.0, 0.0, 3.0, 0.01);
     let mut state = ControllerState::new();
     let good = ctrl.step(&mut state, &base_input(&path));
@@ -911,7 +914,8 @@ fn same_inputs_give_the_same_bits() {
 #[test]
 fn step_does_not_allocate() {
     let v = Vehicle::passenger_car();
-    let ctrl = MotionController::try_new(&v, &Tuning::standard()).unwrap();
+    let tuning = Tuning::standard();
+    let ctrl = MotionController::try_new(&v, &tuning).unwrap();
     let path = lane_change(20.0, 3.5, 3.0, 0.01);
     let mut state = ControllerState::new();
     // The counter is live: an allocation is seen.
@@ -953,7 +957,8 @@ proptest! {
         steps in 1usize..4,
     ) {
         let v = Vehicle::passenger_car();
-        let ctrl = MotionController::try_new(&v, &Tuning::standard()).unwrap();
+        let tuning = Tuning::standard();
+        let ctrl = MotionController::try_new(&v, &tuning).unwrap();
         let mut path = lane_change(20.0, 3.5, 3.0, 0.01);
         if corrupt < path.len() {
             path[corrupt].y_m = corrupt_value;
@@ -1034,7 +1039,8 @@ fn mismatch(mut got: Vec<Complex<f64>>, want: &[Complex<f64>]) -> f64 {
 /// δ̇ = (δ_c − δ)/τ, with the Jacobian of `MotionController::step`'s
 /// (δ_c, M_z) with respect to x found by central differences.
 fn probed_closed_loop(v: &Vehicle, u: f64, mode: ControlMode) -> nalgebra::SMatrix<f64, 5, 5> {
-    let ctrl = MotionController::try_new(v, &Tuning::standard()).unwrap();
+    let tuning = Tuning::standard();
+    let ctrl = MotionController::try_new(v, &tuning).unwrap();
     let path = lane_change(u, 0.0, 3.0, 0.01);
     let command = |x: &[f64; 5]| {
         let mut input = base_input(&path);

@@ -30,7 +30,7 @@ use aes_core::ranking::evaluate_paths;
 use aes_core::road::{from_road, to_road, RoadPoint};
 use aes_core::selection::{monitor_active, resample_fine, FinePath};
 use aes_core::target::{Target, TargetKind, TargetSet};
-use aes_core::trigger::{time_to_collision_s, trigger_decision, TriggerDecision};
+use aes_core::trigger::{time_to_collision_s, trigger_decision, TriggerDecision, TtcInput};
 use aes_core::{Tuning, Vehicle};
 use proptest::prelude::*;
 
@@ -373,7 +373,14 @@ proptest! {
         let v = Vehicle::passenger_car();
         let tuning = Tuning::standard();
         for (a, b, c, d, e) in [ego, plausible] {
-            let ttc = time_to_collision_s(&v, &tuning, a, b, c, d, e, &set);
+            let ego = TtcInput {
+                speed_mps: a,
+                yaw_rate_radps: b,
+                heading_rad: c,
+                road_curvature_per_m: d,
+                accel_x_mps2: e,
+            };
+            let ttc = time_to_collision_s(&v, &tuning, &ego, &set);
             prop_assert!(!ttc.is_nan() && ttc >= 0.0, "{ttc}");
             // Any TTC gives a total trigger decision.
             let _ = trigger_decision(ttc, 0.5, &tuning);

@@ -11,19 +11,35 @@
 //!
 //! - every state × every single event (one field of a nominal cycle changed),
 //! - priority conflicts (two or more events at once),
-//! - invariants over every combination of the boolean events and trigger
-//!   decisions (2¹² × 4 per state),
+//! - invariants over every combination of the boolean events, the checks
+//!   (not checked, passed, failed) and the trigger decisions (including not
+//!   evaluated): 2⁹ × 3³ × 5 per state,
+//! - a check that did not run ([`Check::NotChecked`], no trigger decision) is
+//!   never read as passed,
 //! - the timers and the fatal latch of `StateMachine::step`.
 
 use aes_core::state_machine::{
-    update, AesState, Events, StateMachine, StateMachineConfig, StateMachineState, TransitionReason,
+    update, AesState, Check, Events, StateMachine, StateMachineConfig, StateMachineState,
+    TransitionReason,
 };
 use aes_core::trigger::TriggerDecision;
 
 use AesState::{Aborted, InRegulation, Monitoring, Off, Standby, Warning};
 use TransitionReason as R;
 
-/// The single-event variations of a nominal cycle.
+/// A quiet cycle in which every check ran and passed and the trigger found
+/// no threat: the base of the single-event variations.
+fn checked() -> Events {
+    Events {
+        trigger: Some(TriggerDecision::None),
+        feasible_path: Check::Passed,
+        active_path: Check::Passed,
+        replan: Check::Passed,
+        ..Events::nominal()
+    }
+}
+
+/// The single-event variations of a checked cycle ([`checked`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Ev {
     Nominal,
@@ -43,9 +59,13 @@ enum Ev {
     Complete,
     Override,
     Reset,
+    TrigNotEvaluated,
+    PathSearchNotRun,
+    ActivePathNotChecked,
+    ActivePathInvalidReplanNotRun,
 }
 
-const ALL_EVENTS: [Ev; 17] = [
+const ALL_EVENTS: [Ev; 21] = [
     Ev::Nominal,
     Ev::Disable,
     Ev::Fatal,
@@ -63,10 +83,14 @@ const ALL_EVENTS: [Ev; 17] = [
     Ev::Complete,
     Ev::Override,
     Ev::Reset,
+    Ev::TrigNotEvaluated,
+    Ev::PathSearchNotRun,
+    Ev::ActivePathNotChecked,
+    Ev::ActivePathInvalidReplanNotRun,
 ];
 
 fn events(ev: Ev) -> Events {
-    let mut e = Events::nominal();
+    let mut e = checked();
     match ev {
         Ev::Nominal => {}
         Ev::Disable => e.enable = false,
@@ -75,19 +99,26 @@ fn events(ev: Ev) -> Events {
         Ev::NoTargets => e.targets_available = false,
         Ev::SystemError => e.system_error = true,
         Ev::Malfunction => e.malfunction = true,
-        Ev::TrigWarning => e.trigger = TriggerDecision::Warning,
-        Ev::TrigRegulation => e.trigger = TriggerDecision::Regulation,
-        Ev::TrigTooLate => e.trigger = TriggerDecision::TooLate,
-        Ev::NoFeasiblePath => e.feasible_path = false,
-        Ev::ActivePathInvalid => e.active_path_valid = false,
+        Ev::TrigWarning => e.trigger = Some(TriggerDecision::Warning),
+        Ev::TrigRegulation => e.trigger = Some(TriggerDecision::Regulation),
+        Ev::TrigTooLate => e.trigger = Some(TriggerDecision::TooLate),
+        Ev::NoFeasiblePath => e.feasible_path = Check::Failed,
+        Ev::ActivePathInvalid => e.active_path = Check::Failed,
         Ev::ActivePathInvalidNoReplan => {
-            e.active_path_valid = false;
-            e.replan_feasible = false;
+            e.active_path = Check::Failed;
+            e.replan = Check::Failed;
         }
-        Ev::NoReplan => e.replan_feasible = false,
+        Ev::NoReplan => e.replan = Check::Failed,
         Ev::Complete => e.manoeuvre_complete = true,
         Ev::Override => e.driver_override = true,
         Ev::Reset => e.reset = true,
+        Ev::TrigNotEvaluated => e.trigger = None,
+        Ev::PathSearchNotRun => e.feasible_path = Check::NotChecked,
+        Ev::ActivePathNotChecked => e.active_path = Check::NotChecked,
+        Ev::ActivePathInvalidReplanNotRun => {
+            e.active_path = Check::Failed;
+            e.replan = Check::NotChecked;
+        }
     }
     e
 }
@@ -107,7 +138,10 @@ fn events(ev: Ev) -> Events {
 ///
 /// plus the documented decisions (switch-off and fatal everywhere, driver
 /// override aborts a manoeuvre, perception loss during a manoeuvre continues
-/// on the verified path, TooLate with a verified path regulates).
+/// on the verified path, TooLate with a verified path regulates), and the
+/// handling of checks that did not run: no trigger decision is no warning
+/// and no regulation (a system error), an unchecked active path aborts as a
+/// malfunction, a replan that did not run is no replan.
 fn expected(state: AesState, ev: Ev) -> (AesState, TransitionReason) {
     match (state, ev) {
         // Switch-off and fatal faults come first everywhere.
@@ -127,6 +161,7 @@ fn expected(state: AesState, ev: Ev) -> (AesState, TransitionReason) {
         (Monitoring | Warning, Ev::TrigWarning) => (Warning, R::WarningTriggered),
         (Monitoring | Warning, Ev::TrigRegulation) => (InRegulation, R::RegulationTriggered),
         (Monitoring | Warning, Ev::TrigTooLate) => (InRegulation, R::LateRegulationTriggered),
+        (Monitoring | Warning, Ev::TrigNotEvaluated) => (Monitoring, R::SystemError),
         (Monitoring, _) => (Monitoring, R::NoThreat),
         (Warning, _) => (Monitoring, R::TtcRecovered),
 
@@ -136,6 +171,8 @@ fn expected(state: AesState, ev: Ev) -> (AesState, TransitionReason) {
         (InRegulation, Ev::PerceptionFails) => (InRegulation, R::PerceptionLostContinuing),
         (InRegulation, Ev::ActivePathInvalid) => (InRegulation, R::Replanned),
         (InRegulation, Ev::ActivePathInvalidNoReplan) => (Aborted, R::NoFeasibleReplan),
+        (InRegulation, Ev::ActivePathNotChecked) => (Aborted, R::Malfunction),
+        (InRegulation, Ev::ActivePathInvalidReplanNotRun) => (Aborted, R::NoFeasibleReplan),
         (InRegulation, _) => (InRegulation, R::Regulating),
 
         (Aborted, _) => (Standby, R::Reinitialised),
@@ -176,11 +213,11 @@ fn every_state_times_every_single_event() {
 #[test]
 fn priority_conflicts() {
     let e = |f: &dyn Fn(&mut Events)| {
-        let mut e = Events::nominal();
+        let mut e = checked();
         f(&mut e);
         e
     };
-    let cases: [(AesState, Events, AesState, TransitionReason); 27] = [
+    let cases: [(AesState, Events, AesState, TransitionReason); 35] = [
         // Switch-off beats fatal; fatal beats everything else.
         (
             Monitoring,
@@ -213,7 +250,7 @@ fn priority_conflicts() {
             Monitoring,
             e(&|e| {
                 e.fatal = true;
-                e.trigger = TriggerDecision::Regulation;
+                e.trigger = Some(TriggerDecision::Regulation);
             }),
             Off,
             R::FatalFault,
@@ -232,7 +269,7 @@ fn priority_conflicts() {
             Monitoring,
             e(&|e| {
                 e.malfunction = true;
-                e.trigger = TriggerDecision::Regulation;
+                e.trigger = Some(TriggerDecision::Regulation);
             }),
             Monitoring,
             R::SystemError,
@@ -241,7 +278,7 @@ fn priority_conflicts() {
             Warning,
             e(&|e| {
                 e.system_error = true;
-                e.trigger = TriggerDecision::Warning;
+                e.trigger = Some(TriggerDecision::Warning);
             }),
             Monitoring,
             R::SystemError,
@@ -250,7 +287,7 @@ fn priority_conflicts() {
             Warning,
             e(&|e| {
                 e.system_error = true;
-                e.trigger = TriggerDecision::TooLate;
+                e.trigger = Some(TriggerDecision::TooLate);
             }),
             Monitoring,
             R::SystemError,
@@ -260,7 +297,7 @@ fn priority_conflicts() {
             Warning,
             e(&|e| {
                 e.perception_ok = false;
-                e.trigger = TriggerDecision::Regulation;
+                e.trigger = Some(TriggerDecision::Regulation);
             }),
             Standby,
             R::PerceptionFailure,
@@ -269,7 +306,7 @@ fn priority_conflicts() {
             Monitoring,
             e(&|e| {
                 e.targets_available = false;
-                e.trigger = TriggerDecision::Regulation;
+                e.trigger = Some(TriggerDecision::Regulation);
             }),
             Standby,
             R::TargetsOutOfRange,
@@ -287,8 +324,8 @@ fn priority_conflicts() {
         (
             Monitoring,
             e(&|e| {
-                e.feasible_path = false;
-                e.trigger = TriggerDecision::Regulation;
+                e.feasible_path = Check::Failed;
+                e.trigger = Some(TriggerDecision::Regulation);
             }),
             Warning,
             R::NoFeasiblePath,
@@ -296,8 +333,8 @@ fn priority_conflicts() {
         (
             Warning,
             e(&|e| {
-                e.feasible_path = false;
-                e.trigger = TriggerDecision::TooLate;
+                e.feasible_path = Check::Failed;
+                e.trigger = Some(TriggerDecision::TooLate);
             }),
             Warning,
             R::TooLate,
@@ -307,7 +344,7 @@ fn priority_conflicts() {
             Monitoring,
             e(&|e| {
                 e.driver_override = true;
-                e.trigger = TriggerDecision::Regulation;
+                e.trigger = Some(TriggerDecision::Regulation);
             }),
             Warning,
             R::DriverOverride,
@@ -316,7 +353,7 @@ fn priority_conflicts() {
             Warning,
             e(&|e| {
                 e.driver_override = true;
-                e.trigger = TriggerDecision::TooLate;
+                e.trigger = Some(TriggerDecision::TooLate);
             }),
             Warning,
             R::DriverOverride,
@@ -325,7 +362,7 @@ fn priority_conflicts() {
             Monitoring,
             e(&|e| {
                 e.driver_override = true;
-                e.trigger = TriggerDecision::Warning;
+                e.trigger = Some(TriggerDecision::Warning);
             }),
             Warning,
             R::WarningTriggered,
@@ -334,8 +371,8 @@ fn priority_conflicts() {
             Warning,
             e(&|e| {
                 e.driver_override = true;
-                e.feasible_path = false;
-                e.trigger = TriggerDecision::TooLate;
+                e.feasible_path = Check::Failed;
+                e.trigger = Some(TriggerDecision::TooLate);
             }),
             Warning,
             R::TooLate,
@@ -372,8 +409,8 @@ fn priority_conflicts() {
             InRegulation,
             e(&|e| {
                 e.manoeuvre_complete = true;
-                e.active_path_valid = false;
-                e.replan_feasible = false;
+                e.active_path = Check::Failed;
+                e.replan = Check::Failed;
             }),
             Monitoring,
             R::ManoeuvreComplete,
@@ -391,8 +428,8 @@ fn priority_conflicts() {
             InRegulation,
             e(&|e| {
                 e.perception_ok = false;
-                e.active_path_valid = false;
-                e.replan_feasible = false;
+                e.active_path = Check::Failed;
+                e.replan = Check::Failed;
             }),
             InRegulation,
             R::PerceptionLostContinuing,
@@ -401,7 +438,7 @@ fn priority_conflicts() {
             InRegulation,
             e(&|e| {
                 e.system_error = true;
-                e.active_path_valid = false;
+                e.active_path = Check::Failed;
             }),
             InRegulation,
             R::Replanned,
@@ -410,8 +447,8 @@ fn priority_conflicts() {
             InRegulation,
             e(&|e| {
                 e.targets_available = false;
-                e.feasible_path = false;
-                e.trigger = TriggerDecision::None;
+                e.feasible_path = Check::Failed;
+                e.trigger = Some(TriggerDecision::None);
             }),
             InRegulation,
             R::Regulating,
@@ -420,7 +457,7 @@ fn priority_conflicts() {
         (
             Standby,
             e(&|e| {
-                e.trigger = TriggerDecision::Regulation;
+                e.trigger = Some(TriggerDecision::Regulation);
             }),
             Monitoring,
             R::TargetsAvailable,
@@ -434,6 +471,55 @@ fn priority_conflicts() {
             Off,
             R::SwitchedOff,
         ),
+        // Checks that did not run are never read as passed.
+        (
+            Monitoring,
+            e(&|e| {
+                e.feasible_path = Check::NotChecked;
+                e.trigger = Some(TriggerDecision::Regulation);
+            }),
+            Warning,
+            R::NoFeasiblePath,
+        ),
+        (
+            Warning,
+            e(&|e| {
+                e.feasible_path = Check::NotChecked;
+                e.trigger = Some(TriggerDecision::TooLate);
+            }),
+            Warning,
+            R::TooLate,
+        ),
+        (Monitoring, Events::nominal(), Monitoring, R::SystemError),
+        (Warning, Events::nominal(), Monitoring, R::SystemError),
+        (Standby, Events::nominal(), Monitoring, R::TargetsAvailable),
+        (
+            InRegulation,
+            e(&|e| {
+                e.perception_ok = false;
+                e.active_path = Check::NotChecked;
+            }),
+            InRegulation,
+            R::PerceptionLostContinuing,
+        ),
+        (
+            InRegulation,
+            e(&|e| {
+                e.manoeuvre_complete = true;
+                e.active_path = Check::NotChecked;
+            }),
+            Monitoring,
+            R::ManoeuvreComplete,
+        ),
+        (
+            InRegulation,
+            e(&|e| {
+                e.trigger = None;
+                e.feasible_path = Check::NotChecked;
+            }),
+            InRegulation,
+            R::Regulating,
+        ),
     ];
     for (i, (state, ev, want_state, want_reason)) in cases.iter().enumerate() {
         let t = update(*state, ev);
@@ -445,36 +531,50 @@ fn priority_conflicts() {
     }
 }
 
-/// Every combination of the 12 boolean events and the 4 trigger decisions,
-/// from every state: the invariants the paper's diagram implies.
+/// Every combination of the 9 boolean events, the 3 outcomes of each of the
+/// 3 checks and the 5 trigger decisions (including not evaluated), from
+/// every state: the invariants the paper's diagram implies.
 #[test]
 fn invariants_over_all_event_combinations() {
-    const TRIGGERS: [TriggerDecision; 4] = [
-        TriggerDecision::None,
-        TriggerDecision::Warning,
-        TriggerDecision::Regulation,
-        TriggerDecision::TooLate,
+    const TRIGGERS: [Option<TriggerDecision>; 5] = [
+        None,
+        Some(TriggerDecision::None),
+        Some(TriggerDecision::Warning),
+        Some(TriggerDecision::Regulation),
+        Some(TriggerDecision::TooLate),
     ];
+    const CHECKS: [Check; 3] = [Check::NotChecked, Check::Passed, Check::Failed];
+    let mut combinations = Vec::new();
+    for bits in 0_u32..(1 << 9) {
+        for trigger in TRIGGERS {
+            for feasible_path in CHECKS {
+                for active_path in CHECKS {
+                    for replan in CHECKS {
+                        let b = |k: u32| bits & (1 << k) != 0;
+                        combinations.push(Events {
+                            enable: b(0),
+                            reset: b(1),
+                            fatal: b(2),
+                            system_error: b(3),
+                            malfunction: b(4),
+                            perception_ok: b(5),
+                            targets_available: b(6),
+                            trigger,
+                            feasible_path,
+                            active_path,
+                            replan,
+                            manoeuvre_complete: b(7),
+                            driver_override: b(8),
+                        });
+                    }
+                }
+            }
+        }
+    }
     let mut entries_into_regulation = 0_u32;
     for state in AesState::ALL {
-        for bits in 0_u32..(1 << 12) {
-            for trigger in TRIGGERS {
-                let b = |k: u32| bits & (1 << k) != 0;
-                let e = Events {
-                    enable: b(0),
-                    reset: b(1),
-                    fatal: b(2),
-                    system_error: b(3),
-                    malfunction: b(4),
-                    perception_ok: b(5),
-                    targets_available: b(6),
-                    trigger,
-                    feasible_path: b(7),
-                    active_path_valid: b(8),
-                    replan_feasible: b(9),
-                    manoeuvre_complete: b(10),
-                    driver_override: b(11),
-                };
+        {
+            for &e in &combinations {
                 let t = update(state, &e);
                 let ctx = || format!("{state:?} {e:?} -> {t:?}");
                 // Deterministic.
@@ -495,12 +595,12 @@ fn invariants_over_all_event_combinations() {
                     assert!(
                         matches!(
                             e.trigger,
-                            TriggerDecision::Regulation | TriggerDecision::TooLate
+                            Some(TriggerDecision::Regulation | TriggerDecision::TooLate)
                         ),
                         "{}",
                         ctx()
                     );
-                    assert!(e.feasible_path && e.perception_ok && e.targets_available);
+                    assert!(e.feasible_path.passed() && e.perception_ok && e.targets_available);
                     assert!(!e.system_error && !e.malfunction && !e.driver_override);
                     assert!(!e.fatal && e.enable);
                 }
@@ -512,7 +612,12 @@ fn invariants_over_all_event_combinations() {
                 );
                 // A warning needs eq. Warningtrigger and no system error.
                 if t.state == Warning {
-                    assert!(e.trigger.warning_inequality_holds(), "{}", ctx());
+                    assert!(
+                        e.trigger
+                            .is_some_and(TriggerDecision::warning_inequality_holds),
+                        "{}",
+                        ctx()
+                    );
                     assert!(!e.system_error && !e.malfunction, "{}", ctx());
                     assert!(matches!(state, Monitoring | Warning), "{}", ctx());
                 }
@@ -535,7 +640,12 @@ fn invariants_over_all_event_combinations() {
                 // feasible replacement.
                 if t.replan {
                     assert!(state == InRegulation && t.state == InRegulation);
-                    assert!(!e.active_path_valid && e.replan_feasible && e.perception_ok);
+                    assert!(e.active_path.failed() && e.replan.passed() && e.perception_ok);
+                }
+                // A manoeuvre continues on a checked path only (or, bounded
+                // by `step`, without perception).
+                if state == InRegulation && t.reason == R::Regulating {
+                    assert!(e.active_path.passed() && e.perception_ok, "{}", ctx());
                 }
                 assert_eq!(
                     t.stop_manoeuvre,
@@ -569,12 +679,12 @@ fn machine(dt: f64, hold: f64, perception: f64) -> StateMachine {
 
 /// Drives `sm` to InRegulation through Standby, Monitoring and Warning.
 fn into_regulation(sm: &StateMachine, st: &mut StateMachineState) {
-    let mut e = Events::nominal();
+    let mut e = checked();
     assert_eq!(sm.step(st, &e).state, Standby);
     assert_eq!(sm.step(st, &e).state, Monitoring);
-    e.trigger = TriggerDecision::Warning;
+    e.trigger = Some(TriggerDecision::Warning);
     assert_eq!(sm.step(st, &e).state, Warning);
-    e.trigger = TriggerDecision::Regulation;
+    e.trigger = Some(TriggerDecision::Regulation);
     let t = sm.step(st, &e);
     assert_eq!(t.state, InRegulation);
     assert!(t.start_manoeuvre);
@@ -585,18 +695,18 @@ fn full_scenario_with_replan_and_completion() {
     let sm = machine(0.05, 1.0, 0.3);
     let mut st = StateMachineState::new();
     into_regulation(&sm, &mut st);
-    let mut e = Events::nominal();
+    let mut e = checked();
     // TTC rises once the manoeuvre runs (the object leaves the ego's path):
     // the manoeuvre continues.
-    e.trigger = TriggerDecision::None;
+    e.trigger = Some(TriggerDecision::None);
     assert_eq!(sm.step(&mut st, &e).reason, R::Regulating);
-    e.active_path_valid = false;
+    e.active_path = Check::Failed;
     let t = sm.step(&mut st, &e);
     assert_eq!(
         (t.state, t.reason, t.replan),
         (InRegulation, R::Replanned, true)
     );
-    e.active_path_valid = true;
+    e.active_path = Check::Passed;
     e.manoeuvre_complete = true;
     let t = sm.step(&mut st, &e);
     assert_eq!((t.state, t.stop_manoeuvre), (Monitoring, true));
@@ -609,13 +719,13 @@ fn full_scenario_with_replan_and_completion() {
 fn warning_falls_back_without_notification() {
     let sm = machine(0.1, 1.0, 0.3);
     let mut st = StateMachineState::new();
-    let mut e = Events::nominal();
+    let mut e = checked();
     sm.step(&mut st, &e);
     sm.step(&mut st, &e);
-    e.trigger = TriggerDecision::Warning;
+    e.trigger = Some(TriggerDecision::Warning);
     let t = sm.step(&mut st, &e);
     assert!(t.notify_driver && t.state == Warning);
-    e.trigger = TriggerDecision::None;
+    e.trigger = Some(TriggerDecision::None);
     let t = sm.step(&mut st, &e);
     assert_eq!(
         (t.state, t.reason, t.notify_driver),
@@ -634,7 +744,7 @@ fn abort_hold_counts_whole_cycles() {
         let sm = machine(dt, hold, 0.3);
         let mut st = StateMachineState::new();
         into_regulation(&sm, &mut st);
-        let mut e = Events::nominal();
+        let mut e = checked();
         e.driver_override = true;
         let t = sm.step(&mut st, &e);
         assert_eq!((t.state, t.reason), (Aborted, R::DriverOverride));
@@ -660,20 +770,20 @@ fn abort_hold_does_not_delay_switch_off_or_fatal() {
     let sm = machine(0.1, 5.0, 0.3);
     let mut st = StateMachineState::new();
     into_regulation(&sm, &mut st);
-    let mut e = Events::nominal();
-    e.active_path_valid = false;
-    e.replan_feasible = false;
+    let mut e = checked();
+    e.active_path = Check::Failed;
+    e.replan = Check::Failed;
     assert_eq!(sm.step(&mut st, &e).reason, R::NoFeasibleReplan);
-    let mut e = Events::nominal();
+    let mut e = checked();
     e.enable = false;
     assert_eq!(sm.step(&mut st, &e).state, Off);
     // Fatal in Aborted goes Off at once, too.
     let mut st = StateMachineState::new();
     into_regulation(&sm, &mut st);
-    let mut e = Events::nominal();
+    let mut e = checked();
     e.malfunction = true;
     assert_eq!(sm.step(&mut st, &e).reason, R::Malfunction);
-    let mut e = Events::nominal();
+    let mut e = checked();
     e.fatal = true;
     let t = sm.step(&mut st, &e);
     assert_eq!((t.state, t.reason), (Off, R::FatalFault));
@@ -684,12 +794,12 @@ fn fatal_abort_ends_in_off_and_needs_a_reset() {
     let sm = machine(0.1, 0.5, 0.3);
     let mut st = StateMachineState::new();
     into_regulation(&sm, &mut st);
-    let mut e = Events::nominal();
+    let mut e = checked();
     e.fatal = true;
     let t = sm.step(&mut st, &e);
     assert_eq!((t.state, t.reason), (Aborted, R::FatalFault));
     // The fault clears at once; the latch still sends Aborted to Off...
-    let e = Events::nominal();
+    let e = checked();
     let t = sm.step(&mut st, &e);
     assert_eq!(
         (t.state, t.reason, t.notify_driver),
@@ -701,7 +811,7 @@ fn fatal_abort_ends_in_off_and_needs_a_reset() {
     }
     assert!(st.fatal_latched);
     // A reset while the fault is still present does not clear it.
-    let mut r = Events::nominal();
+    let mut r = checked();
     r.reset = true;
     r.fatal = true;
     assert_eq!(sm.step(&mut st, &r).state, Off);
@@ -717,11 +827,11 @@ fn reset_outside_off_does_not_clear_the_latch() {
     let sm = machine(0.1, 0.5, 0.3);
     let mut st = StateMachineState::new();
     into_regulation(&sm, &mut st);
-    let mut e = Events::nominal();
+    let mut e = checked();
     e.fatal = true;
     sm.step(&mut st, &e);
     assert_eq!(st.state, Aborted);
-    let mut r = Events::nominal();
+    let mut r = checked();
     r.reset = true;
     // In Aborted a reset does not help: the latched fault sends it Off.
     assert_eq!(sm.step(&mut st, &r).state, Off);
@@ -734,7 +844,7 @@ fn perception_loss_is_bridged_for_a_bounded_time() {
     assert_eq!(sm.perception_loss_ticks(), 3);
     let mut st = StateMachineState::new();
     into_regulation(&sm, &mut st);
-    let mut lost = Events::nominal();
+    let mut lost = checked();
     lost.perception_ok = false;
     for _ in 0..3 {
         let t = sm.step(&mut st, &lost);
@@ -755,7 +865,7 @@ fn perception_loss_is_bridged_for_a_bounded_time() {
         for _ in 0..3 {
             assert_eq!(sm.step(&mut st, &lost).state, InRegulation, "round {round}");
         }
-        assert_eq!(sm.step(&mut st, &Events::nominal()).reason, R::Regulating);
+        assert_eq!(sm.step(&mut st, &checked()).reason, R::Regulating);
     }
 
     // Zero tolerance: the first lost cycle aborts.
@@ -769,19 +879,19 @@ fn perception_loss_is_bridged_for_a_bounded_time() {
 fn too_late_regulates_only_with_a_verified_path() {
     let sm = machine(0.1, 1.0, 0.3);
     let mut st = StateMachineState::new();
-    let mut e = Events::nominal();
+    let mut e = checked();
     sm.step(&mut st, &e);
     sm.step(&mut st, &e);
     // A VRU steps out: TTC falls straight below TTE, no path is feasible.
-    e.trigger = TriggerDecision::TooLate;
-    e.feasible_path = false;
+    e.trigger = Some(TriggerDecision::TooLate);
+    e.feasible_path = Check::Failed;
     let t = sm.step(&mut st, &e);
     assert_eq!(
         (t.state, t.reason, t.start_manoeuvre),
         (Warning, R::TooLate, false)
     );
     // Next cycle a path is verified collision free: drive it.
-    e.feasible_path = true;
+    e.feasible_path = Check::Passed;
     let t = sm.step(&mut st, &e);
     assert_eq!(
         (t.state, t.reason),

@@ -257,10 +257,9 @@ fn random_config(rng: &mut ChaCha8Rng) -> AesConfig {
     ][rng.random_range(0..3)];
     let cycle_dt_s = [0.01, 0.01, 0.02, 0.05][rng.random_range(0..4)];
     AesConfig {
-        vehicle: Vehicle::passenger_car(),
-        tuning,
         mode,
         cycle_dt_s,
+        ..AesConfig::standard(Vehicle::passenger_car(), tuning)
     }
 }
 

@@ -35,7 +35,7 @@ use aes_core::path::Path;
 use aes_core::ranking::{PathEvaluation, RejectReason};
 use aes_core::state_machine::AesState;
 use aes_core::target::{Target, TargetKind as CoreKind, TargetSet};
-use aes_core::trigger::time_to_collision_s;
+use aes_core::trigger::{time_to_collision_s, TtcInput};
 use aes_core::{Tuning, Vehicle};
 use aes_sim::aes_adapter::MOVING_SPEED_MPS;
 use aes_sim::results::Collision;
@@ -561,11 +561,13 @@ impl Recorder {
         time_to_collision_s(
             &self.vehicle,
             &self.tuning,
-            if e.speed_mps > 0.0 { e.speed_mps } else { 0.0 },
-            e.yaw_rate_radps,
-            psi,
-            input.road.curvature_per_m,
-            0.0,
+            &TtcInput {
+                speed_mps: if e.speed_mps > 0.0 { e.speed_mps } else { 0.0 },
+                yaw_rate_radps: e.yaw_rate_radps,
+                heading_rad: psi,
+                road_curvature_per_m: input.road.curvature_per_m,
+                accel_x_mps2: 0.0,
+            },
             &self.targets,
         )
     }

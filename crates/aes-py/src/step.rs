@@ -464,10 +464,9 @@ impl PyAes {
         #[pyo3(from_py_with = convert::cycle_dt_s)] cycle_dt_s: f64,
     ) -> PyResult<Self> {
         let aes = Aes::new(AesConfig {
-            vehicle,
-            tuning,
             mode,
             cycle_dt_s,
+            ..AesConfig::standard(vehicle, tuning)
         })
         .map_err(core_error)?;
         Ok(Self {

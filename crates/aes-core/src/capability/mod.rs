@@ -51,6 +51,7 @@ pub use threshold::{
 };
 
 use crate::error::{check_finite, check_non_negative, check_range, AesError};
+use crate::limits::{MAX_SPEED_MPS, SPEED_RANGE_EXPECTED};
 use crate::math::GRAVITY_MPS2;
 use crate::tuning::Tuning;
 use crate::vehicle::Vehicle;
@@ -209,8 +210,8 @@ impl CapabilityInput {
             "speed_mps",
             self.speed_mps,
             0.0,
-            100.0,
-            "must be in [0, 100] m/s",
+            MAX_SPEED_MPS,
+            SPEED_RANGE_EXPECTED,
         )?;
         check_range(
             "accel_x_mps2",

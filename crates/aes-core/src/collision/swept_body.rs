@@ -19,20 +19,9 @@
 //! each sample covers [t_k − h, t_k + h], the union of the grown boxes over
 //! the grid covers the swept body over the whole span.
 
+pub use crate::geometry::MotionBound;
 use crate::geometry::Obb;
 use crate::math::abs;
-
-/// Bounds on a body's motion over a time window.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct MotionBound {
-    /// Largest speed of the reference point, m/s (≥ 0).
-    pub speed_mps: f64,
-    /// Largest |yaw rate|, rad/s (≥ 0).
-    pub yaw_rate_radps: f64,
-    /// `true` when the reference point moves along the body heading (then
-    /// the lateral translation is second order in h).
-    pub heading_aligned: bool,
-}
 
 /// Growth of a box along its own axes, m.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]

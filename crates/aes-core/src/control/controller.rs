@@ -68,12 +68,14 @@ use crate::vehicle::Vehicle;
 /// `Vehicle` field.
 pub const STEERING_ACTUATOR_TIME_CONSTANT_S: f64 = 0.1;
 
-/// Configuration of the motion controller (immutable after
-/// [`MotionController::try_new`]).
-#[derive(Clone, Debug, PartialEq)]
-pub struct MotionController {
-    vehicle: Vehicle,
-    tuning: Tuning,
+/// The motion controller: a view of the validated vehicle and tuning it
+/// controls with (borrowed, never copied: the configuration lives in one
+/// place, e.g. [`crate::aes::AesConfig`]); its memory is a separate
+/// [`ControllerState`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionController<'c> {
+    vehicle: &'c Vehicle,
+    tuning: &'c Tuning,
 }
 
 /// State carried from one cycle to the next.
@@ -183,14 +185,14 @@ fn dot(k: &[f64; 4], e: &[f64; 4]) -> f64 {
     k.iter().zip(e).map(|(a, b)| a * b).sum()
 }
 
-impl MotionController {
+impl<'c> MotionController<'c> {
     /// Builds the controller after validating `vehicle` and `tuning`.
     ///
     /// # Errors
     /// The first invalid field of either (see [`Vehicle::validate`],
     /// [`Tuning::validate`]), or the mode whose gains do not exist at
     /// `min_speed_mps` (never for validated inputs).
-    pub fn try_new(vehicle: &Vehicle, tuning: &Tuning) -> Result<Self, AesError> {
+    pub fn try_new(vehicle: &'c Vehicle, tuning: &'c Tuning) -> Result<Self, AesError> {
         vehicle.validate()?;
         tuning.validate()?;
         for mode in [
@@ -206,22 +208,28 @@ impl MotionController {
                 tuning.combined_brake_share,
             )?;
         }
-        Ok(Self {
-            vehicle: *vehicle,
-            tuning: tuning.clone(),
-        })
+        Ok(Self::from_validated(vehicle, tuning))
+    }
+
+    /// The controller on a `vehicle` and `tuning` that [`Self::try_new`]
+    /// has accepted before (e.g. once, when the configuration was built):
+    /// no check, no cost. With an unvalidated configuration every output is
+    /// still finite (the safe output with `fault` set) but not meaningful.
+    #[must_use]
+    pub const fn from_validated(vehicle: &'c Vehicle, tuning: &'c Tuning) -> Self {
+        Self { vehicle, tuning }
     }
 
     /// The vehicle parameters.
     #[must_use]
-    pub fn vehicle(&self) -> &Vehicle {
-        &self.vehicle
+    pub fn vehicle(&self) -> &'c Vehicle {
+        self.vehicle
     }
 
     /// The tuning.
     #[must_use]
-    pub fn tuning(&self) -> &Tuning {
-        &self.tuning
+    pub fn tuning(&self) -> &'c Tuning {
+        self.tuning
     }
 
     /// K (2×4) at `speed_mps` for `mode`, held at `min_speed_mps` below it.
@@ -232,7 +240,7 @@ impl MotionController {
         crate::error::check_finite("speed_mps", speed_mps)?;
         let u_g = speed_mps.max(self.tuning.min_speed_mps);
         lateral_gains(
-            &self.vehicle,
+            self.vehicle,
             u_g,
             self.tuning.controller_poles_per_s,
             mode,
@@ -242,7 +250,11 @@ impl MotionController {
 
     /// One control cycle: errors, control law, saturation, allocation (see the
     /// module docs). Never fails and never returns a non-finite value; invalid
-    /// inputs give the safe output with `fault` set.
+    /// inputs give the safe output with `fault` set. While the AES steers
+    /// (`active_mode` Steering or Combined) the returned command is within
+    /// ±`max_road_wheel_angle_rad` even when the safe output holds a
+    /// previous or measured angle beyond it; `state` keeps the angle before
+    /// that final clamp.
     pub fn step(&self, state: &mut ControllerState, input: &ControlInput) -> ControlOutput {
         let measured = input.driver_steering_angle_rad;
         let previous = if state.initialised && state.previous_steering_angle_rad.is_finite() {
@@ -257,7 +269,17 @@ impl MotionController {
         };
         state.previous_steering_angle_rad = out.steering_angle_rad;
         state.initialised = true;
-        out
+        let max_rad = self.vehicle.max_road_wheel_angle_rad;
+        let steering_angle_rad = match out.active_mode {
+            Some(ControlMode::Steering | ControlMode::Combined) => {
+                clamp(out.steering_angle_rad, -max_rad, max_rad)
+            }
+            _ => out.steering_angle_rad,
+        };
+        ControlOutput {
+            steering_angle_rad,
+            ..out
+        }
     }
 
     /// Hold the steering (or pass the driver's angle through when the AES
@@ -286,7 +308,7 @@ impl MotionController {
         mode: Option<ControlMode>,
         previous: f64,
     ) -> Result<ControlOutput, AesError> {
-        let v = &self.vehicle;
+        let v = self.vehicle;
         let dt = check_positive("dt_s", input.dt_s)?;
         let errors = tracking_errors(
             input.path_samples,
@@ -369,7 +391,7 @@ impl MotionController {
             input.accel_y_mps2,
             input.brake_actuator_ok,
         );
-        let alloc = allocate_brakes(v, &self.tuning, commanded_moment, limits);
+        let alloc = allocate_brakes(v, self.tuning, commanded_moment, limits);
 
         let (steering, saturated_steering) = match mode {
             ControlMode::Braking => (ff.0, false),
@@ -486,7 +508,8 @@ mod tests {
 
     #[test]
     fn gains_are_held_below_min_speed() {
-        let c = MotionController::try_new(&Vehicle::passenger_car(), &Tuning::standard()).unwrap();
+        let (v, t) = (Vehicle::passenger_car(), Tuning::standard());
+        let c = MotionController::try_new(&v, &t).unwrap();
         let min = c.tuning().min_speed_mps;
         let at_min = c.gains(min, ControlMode::Steering).unwrap();
         assert_eq!(c.gains(0.0, ControlMode::Steering).unwrap(), at_min);

@@ -42,6 +42,7 @@
 //! rates are the true time derivatives of the reported errors.
 
 use crate::error::{check_finite, check_non_negative, AesError};
+pub use crate::geometry::Pose2;
 use crate::limits::MAX_FINE_SAMPLES;
 use crate::math::{clamp, sin_cos, wrap_angle};
 use crate::path::PathSample;
@@ -49,17 +50,6 @@ use crate::path::PathSample;
 /// Smallest cos ψ_e for which the lateral axis meets the path at a usable
 /// angle (|ψ_e| < 84°); beyond it the rates are refused.
 pub const MIN_COS_HEADING_ERROR: f64 = 0.1;
-
-/// A planar pose: position and heading of the vehicle reference point (CoG).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Pose2 {
-    /// x, m.
-    pub x_m: f64,
-    /// y, m.
-    pub y_m: f64,
-    /// Heading (yaw) angle, rad, positive to the left.
-    pub heading_rad: f64,
-}
 
 /// Path-tracking errors at one instant (path minus vehicle, vehicle frame).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
