@@ -8,13 +8,13 @@
 //!    time, check the time sequence, drop implausible targets and move the
 //!    rest from the vehicle frame into the road-aligned frame at now
 //!    (`targets_in_road`, by `road_from_vehicle`).
-//! 2. **Plan** (§IV-A…E, [`Aes::plan_phase`]) whenever the state plans paths
+//! 2. **Plan** (§IV-A…E, `aes/phases.rs`) whenever the state plans paths
 //!    (Monitoring, Warning) and targets are in range: capability
 //!    estimation, path generation, rejection, ranking and selection from
 //!    the current state, then the trigger (TTC of the no-intervention path
 //!    against the TTE of the selected path). Returns the path search's
 //!    [`Check`] and the trigger decision.
-//! 3. **Monitor** (§IV-D, [`Aes::monitor_phase`]) in regulation: the path
+//! 3. **Monitor** (§IV-D, `aes/phases.rs`) in regulation: the path
 //!    driven since the trigger is re-checked from the current path time
 //!    against the current targets (`targets_in_path`, carried into the
 //!    path's frame through the odometry); when it fails, **replanning**

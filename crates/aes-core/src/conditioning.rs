@@ -15,7 +15,7 @@
 //!   road);
 //!
 //! and, on request during a manoeuvre, the **targets in the frame of the
-//! active path** (`targets_in_path`, [`targets_in_frame`] with
+//! active path** (`targets_in_path`, [`Conditioning::targets_in_frame`] with
 //! `path_from_vehicle`). Every later block reads only conditioned inputs: an
 //! invalid ego state never reaches the maths, an implausible target (a
 //! perception fault, e.g. a 1e300 m box that would block every path) is

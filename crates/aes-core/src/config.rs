@@ -10,9 +10,14 @@
 //! | `plausibility` | [`PlausibilityLimits`] | when a target is a perception fault |
 //! | `time_gap` | [`TimeGapPolicy`] | when a cycle time is a jump |
 //!
-//! The sections derive serde with their field names (`deny_unknown_fields`;
-//! a section or field left out of a file takes its standard value where the
-//! section says so), so a TOML or JSON file can set any of them.
+//! Every section derives serde with its field names (`deny_unknown_fields`),
+//! so a TOML or JSON file can set any of them. `vehicle` and `tuning` are
+//! required; a left-out `mode` is `combined`, `cycle_dt_s` 0.01 s, and a
+//! left-out section (or field of `state_machine`, `plausibility`,
+//! `time_gap`) takes its standard value. A file is still validated
+//! ([`AesConfig::validate`]) before use.
+
+use serde::{Deserialize, Serialize};
 
 use crate::conditioning::{PlausibilityLimits, TimeGapPolicy};
 use crate::control::ControlMode;
@@ -23,22 +28,36 @@ use crate::vehicle::Vehicle;
 
 /// Configuration of [`crate::aes::Aes`] (validated once by
 /// [`crate::aes::Aes::new`]).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct AesConfig {
     /// The vehicle.
     pub vehicle: Vehicle,
     /// The calibration.
     pub tuning: Tuning,
     /// Actuation used for the manoeuvre.
+    #[serde(default = "default_mode")]
     pub mode: ControlMode,
     /// Period of [`crate::aes::Aes::step`], s, in [0.001, 1].
+    #[serde(default = "default_cycle_dt_s")]
     pub cycle_dt_s: f64,
     /// Timers of the state machine.
+    #[serde(default)]
     pub state_machine: StateMachineTiming,
     /// Plausibility limits of targets.
+    #[serde(default)]
     pub plausibility: PlausibilityLimits,
     /// Largest regular time step between cycles.
+    #[serde(default)]
     pub time_gap: TimeGapPolicy,
+}
+
+const fn default_mode() -> ControlMode {
+    ControlMode::Combined
+}
+
+const fn default_cycle_dt_s() -> f64 {
+    0.01
 }
 
 impl AesConfig {
@@ -50,8 +69,8 @@ impl AesConfig {
         Self {
             vehicle,
             tuning,
-            mode: ControlMode::Combined,
-            cycle_dt_s: 0.01,
+            mode: default_mode(),
+            cycle_dt_s: default_cycle_dt_s(),
             state_machine: StateMachineTiming::standard(),
             plausibility: PlausibilityLimits::standard(),
             time_gap: TimeGapPolicy::standard(),
@@ -78,5 +97,46 @@ impl AesConfig {
         self.plausibility.validate()?;
         self.time_gap.validate()?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_section_is_checked_and_names_its_field() {
+        let ok = AesConfig::standard(Vehicle::passenger_car(), Tuning::standard());
+        ok.validate().unwrap();
+        let field = |c: AesConfig| c.validate().unwrap_err().field();
+        let mut c = ok.clone();
+        c.vehicle.mass_kg = -1.0;
+        assert_eq!(field(c), "mass_kg");
+        let mut c = ok.clone();
+        c.cycle_dt_s = 0.0;
+        assert_eq!(field(c), "cycle_dt_s");
+        let mut c = ok.clone();
+        c.state_machine.abort_hold_s = f64::NAN;
+        assert_eq!(field(c), "abort_hold_s");
+        let mut c = ok.clone();
+        c.plausibility.max_target_speed_mps = 150.0;
+        assert_eq!(field(c), "max_target_speed_mps");
+        let mut c = ok.clone();
+        c.plausibility.max_target_size_m = 0.0;
+        assert_eq!(field(c), "max_target_size_m");
+        let mut c = ok;
+        c.time_gap.max_time_gap_cycles = 0.5;
+        assert_eq!(field(c), "max_time_gap_cycles");
+    }
+
+    #[test]
+    fn the_standard_sections_are_the_former_constants() {
+        let c = AesConfig::standard(Vehicle::passenger_car(), Tuning::standard());
+        let sm = c.state_machine_config();
+        assert_eq!(sm, StateMachineConfig::standard(0.01));
+        assert_eq!(c.time_gap.max_time_gap_cycles, 10.0);
+        assert_eq!(c.plausibility.max_target_speed_mps, 100.0);
+        assert_eq!(c.plausibility.max_heading_rad, 1e6);
     }
 }

@@ -17,11 +17,13 @@
 //! | §IV-E Evasive trigger (TTC vs TTE)  | [`trigger`]       |
 //! | §IV-F State control                 | [`state_machine`] |
 //! | §IV-G Motion control                | [`control`]       |
-//! | all blocks, one cycle               | [`aes`] ([`aes::Aes::step`]) |
+//! | input conditioning (frames, plausibility, time) | [`conditioning`], [`geometry`] |
+//! | all blocks, one cycle               | [`aes`] ([`aes::Aes::step`]: condition → plan → monitor → decide → control), [`step_io`] |
+//! | one configuration, in sections      | [`config`] ([`config::AesConfig`]) |
 //! | the word of every enum variant      | [`vocab`]         |
 //!
 //! Every configuration struct is validated once ([`Vehicle::validate`],
-//! [`Tuning::validate`]); errors are one `Copy` enum, [`AesError`], that names
+//! [`Tuning::validate`], all sections at once by [`config::AesConfig::validate`]); errors are one `Copy` enum, [`AesError`], that names
 //! the offending field. Capacities live in [`limits`]. Where the
 //! implementation departs from the paper, `docs/paper-notes.md` gives the
 //! derivation.
