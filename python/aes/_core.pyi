@@ -1382,6 +1382,11 @@ class SimulationRun:
         """A copy of the summary (collision, impact speed, distances, extrema,
         activation time, ...)."""
     @property
+    def metrics(self) -> dict[str, Any]:
+        """A copy of the run's key figures, computed in Rust (the keys of
+        ``aes simulate --json`` without ``mode`` and the ``aeb_baseline_*``
+        figures; ∞ and "not applicable" as None)."""
+    @property
     def plans(self) -> list[dict[str, Any]]:
         """The path sets the AES acted on (``kind`` "trigger", "replan" or
         "abort"): time, frame pose in the world, paths, feasibility, rejection

@@ -219,6 +219,8 @@ class SimulationResult:
     summary: dict[str, Any]
     plans: list[PlanSnapshot] = field(default_factory=list)
     baseline: SimulationResult | None = None
+    #: The run's key figures as computed in Rust (``SimulationRun.metrics``).
+    run_metrics: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @classmethod
     def from_run(cls, scenario: Scenario, run: SimulationRun, baseline: SimulationResult | None = None) -> SimulationResult:
@@ -229,6 +231,7 @@ class SimulationResult:
             summary=run.summary,
             plans=[PlanSnapshot.from_dict(p) for p in run.plans],
             baseline=baseline,
+            run_metrics=run.metrics,
         )
 
     # ----------------------------------------------------------- helpers
@@ -334,66 +337,22 @@ class SimulationResult:
 
     def metrics(self) -> dict[str, Any]:
         """The key figures (the document ``aes simulate --json`` prints):
-        JSON types only, ∞ and "not applicable" as None."""
-        s, series = self.summary, self.series
-        k = self.activation_index()
-
-        def at_activation(channel: str) -> float | None:
-            if k is None or channel not in series:
-                return None
-            return _finite_or_none(series[channel][k])
-
-        def regulating_max_abs(channel: str) -> float | None:
-            if channel not in series or "status.aes.state" not in series:
-                return None
-            mask = series["status.aes.state"] == _IN_REGULATION
-            return float(np.nanmax(np.abs(series[channel][mask]))) if mask.any() else None
-
-        trigger = next((p for p in self.plans if p.kind == "trigger"), None)
-        selected = trigger.selected_path if trigger is not None else None
-        closest = self.closest_target()
-        min_distance = min(s["min_target_distance_m"], s["min_obstacle_distance_m"])
-        base = self.baseline.summary if self.baseline is not None else None
-        replans = int(np.nansum(series["status.aes.replanned"])) if "status.aes.replanned" in series else 0
-        doc: dict[str, Any] = {
-            "scenario": s["scenario"],
-            "mode": self.scenario.mode,
-            "controller": self.controller,
-            "collision": bool(s["collision"]),
-            "collision_with": s["first_collision"]["with"] if s["first_collision"] else None,
-            "impact_speed_mps": _finite_or_none(s["impact_speed_mps"]),
-            "min_distance_m": _finite_or_none(min_distance),
-            "min_target_distance_m": _finite_or_none(s["min_target_distance_m"]),
-            "min_obstacle_distance_m": _finite_or_none(s["min_obstacle_distance_m"]),
-            "activated": k is not None,
-            "activation_time_s": None if k is None else float(series["time_s"][k]),
-            "trigger_ttc_s": at_activation("status.aes.ttc_s"),
-            "trigger_tte_s": at_activation("status.aes.tte_s"),
-            "evasion_side": selected.side if selected is not None else None,
-            "closest_target": self.scenario.targets[closest]["label"] if closest is not None else None,
-            "pass_side": self.pass_side(closest) if closest is not None else None,
-            "passed_time_s": self.passed_time_s(closest) if closest is not None else None,
-            "replans": replans,
-            "aborted": any(p.kind == "abort" for p in self.plans),
-            "max_lateral_error_m": regulating_max_abs("status.aes.lateral_error_m"),
-            "max_heading_error_rad": regulating_max_abs("status.aes.heading_error_rad"),
-            "max_lateral_accel_mps2": float(s["max_lateral_accel_mps2"]),
-            "max_deceleration_mps2": float(s["max_deceleration_mps2"]),
-            "max_road_wheel_angle_rad": float(s["max_road_wheel_angle_rad"]),
-            "max_road_departure_m": float(s["max_road_departure_m"]),
-            "lateral_offset_at_1s_m": _finite_or_none(self.lateral_offset_after_s(1.0)),
-            "lateral_offset_at_2s_m": _finite_or_none(self.lateral_offset_after_s(2.0)),
-            "lateral_offset_at_3s_m": _finite_or_none(self.lateral_offset_after_s(3.0)),
-            "regulation_end_time_s": self.regulation_end_time_s(),
-            "ttc_infinite_from_s": self.ttc_infinite_from_s() if k is not None else None,
-            "final_speed_mps": float(s["final_speed_mps"]),
-            "aeb_baseline_collision": None if base is None else bool(base["collision"]),
-            "aeb_baseline_impact_speed_mps": None if base is None else _finite_or_none(base["impact_speed_mps"]),
-            "aeb_baseline_min_distance_m": None
-            if base is None
-            else _finite_or_none(min(base["min_target_distance_m"], base["min_obstacle_distance_m"])),
-            "aeb_baseline_activation_time_s": None if base is None else _finite_or_none(base["activation_time_s"]),
-        }
+        JSON types only, ∞ and "not applicable" as None. Computed once, in
+        Rust (``aes_sim::metrics``, :attr:`SimulationRun.metrics`); the
+        ``aeb_baseline_*`` figures are the baseline run's."""
+        if not self.run_metrics:
+            raise ValueError("metrics: this result has no run metrics; build it with SimulationResult.from_run")
+        m = self.run_metrics
+        base = self.baseline
+        doc: dict[str, Any] = {"scenario": m["scenario"], "mode": self.scenario.mode, "controller": self.controller}
+        doc.update((k, v) for k, v in m.items() if k not in doc)
+        b = base.run_metrics if base is not None else None
+        doc["aeb_baseline_collision"] = None if b is None else b["collision"]
+        doc["aeb_baseline_impact_speed_mps"] = None if b is None else b["impact_speed_mps"]
+        doc["aeb_baseline_min_distance_m"] = None if b is None else b["min_distance_m"]
+        doc["aeb_baseline_activation_time_s"] = (
+            None if base is None else _finite_or_none(base.summary["activation_time_s"])
+        )
         return doc
 
     def __repr__(self) -> str:

@@ -29,7 +29,9 @@ use std::io;
 use std::path::{Path as FsPath, PathBuf};
 
 use aes_core::control::ControlMode;
+use aes_core::path::Side;
 use aes_core::state_machine::AesState;
+use aes_sim::metrics::RunMetrics;
 use aes_sim::results::Collision;
 use aes_sim::scenario::toml_with_control_mode;
 use aes_sim::{
@@ -399,6 +401,7 @@ pub struct PySimulationRun {
     columns: Vec<String>,
     arrays: Vec<Py<PyArray1<f64>>>,
     summary: Py<PyDict>,
+    metrics: Py<PyDict>,
     plans: Py<PyList>,
     rows: usize,
 }
@@ -441,6 +444,13 @@ impl PySimulationRun {
     #[getter]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         self.summary.bind(py).copy()
+    }
+
+    /// A copy of the run's key figures (`aes_sim::metrics::RunMetrics`,
+    /// keys as `aes simulate --json`; ∞ and "not applicable" as None).
+    #[getter]
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.metrics.bind(py).copy()
     }
 
     /// A new list of the path sets the AES acted on, one dict per event
@@ -513,6 +523,41 @@ fn summary_dict<'py>(py: Python<'py>, r: &SimResult) -> PyResult<Bound<'py, PyDi
     d.set_item("final_speed_mps", s.final_speed_mps)?;
     d.set_item("final_s_m", s.final_s_m)?;
     d.set_item("final_lateral_offset_m", s.final_lateral_offset_m)?;
+    Ok(d)
+}
+
+fn metrics_dict<'py>(py: Python<'py>, m: &RunMetrics) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("scenario", &m.scenario)?;
+    d.set_item("controller", &m.controller)?;
+    d.set_item("collision", m.collision)?;
+    d.set_item("collision_with", &m.collision_with)?;
+    d.set_item("impact_speed_mps", m.impact_speed_mps)?;
+    d.set_item("min_distance_m", m.min_distance_m)?;
+    d.set_item("min_target_distance_m", m.min_target_distance_m)?;
+    d.set_item("min_obstacle_distance_m", m.min_obstacle_distance_m)?;
+    d.set_item("activated", m.activated)?;
+    d.set_item("activation_time_s", m.activation_time_s)?;
+    d.set_item("trigger_ttc_s", m.trigger_ttc_s)?;
+    d.set_item("trigger_tte_s", m.trigger_tte_s)?;
+    d.set_item("evasion_side", m.evasion_side.map(Side::as_str))?;
+    d.set_item("closest_target", &m.closest_target)?;
+    d.set_item("pass_side", m.pass_side.map(Side::as_str))?;
+    d.set_item("passed_time_s", m.passed_time_s)?;
+    d.set_item("replans", m.replans)?;
+    d.set_item("aborted", m.aborted)?;
+    d.set_item("max_lateral_error_m", m.max_lateral_error_m)?;
+    d.set_item("max_heading_error_rad", m.max_heading_error_rad)?;
+    d.set_item("max_lateral_accel_mps2", m.max_lateral_accel_mps2)?;
+    d.set_item("max_deceleration_mps2", m.max_deceleration_mps2)?;
+    d.set_item("max_road_wheel_angle_rad", m.max_road_wheel_angle_rad)?;
+    d.set_item("max_road_departure_m", m.max_road_departure_m)?;
+    d.set_item("lateral_offset_at_1s_m", m.lateral_offset_at_1s_m)?;
+    d.set_item("lateral_offset_at_2s_m", m.lateral_offset_at_2s_m)?;
+    d.set_item("lateral_offset_at_3s_m", m.lateral_offset_at_3s_m)?;
+    d.set_item("regulation_end_time_s", m.regulation_end_time_s)?;
+    d.set_item("ttc_infinite_from_s", m.ttc_infinite_from_s)?;
+    d.set_item("final_speed_mps", m.final_speed_mps)?;
     Ok(d)
 }
 
@@ -601,22 +646,24 @@ pub fn run_scenario(
 ) -> PyResult<PySimulationRun> {
     let controller = controller_arg(controller)?;
     let outcome = py.detach(
-        move || -> Result<(SimResult, Vec<PlanSnapshot>), SimError> {
-            match controller {
+        move || -> Result<(SimResult, Vec<PlanSnapshot>, RunMetrics), SimError> {
+            let (result, plans) = match controller {
                 Which::Aes => {
                     let mut recorder = AesRecorder::new(&scenario)?;
                     let result = run(&scenario, &mut recorder)?;
-                    Ok((result, recorder.into_plans()))
+                    (result, recorder.into_plans())
                 }
                 Which::Aeb => {
                     let mut aeb = AebBaseline::new(&scenario.ego.vehicle, &scenario.aeb);
-                    Ok((run(&scenario, &mut aeb)?, Vec::new()))
+                    (run(&scenario, &mut aeb)?, Vec::new())
                 }
-                Which::None => Ok((run(&scenario, &mut NoIntervention)?, Vec::new())),
-            }
+                Which::None => (run(&scenario, &mut NoIntervention)?, Vec::new()),
+            };
+            let metrics = RunMetrics::of(&scenario, &result, &plans);
+            Ok((result, plans, metrics))
         },
     );
-    let (result, plans) = outcome.map_err(|e| sim_error(&e))?;
+    let (result, plans, metrics) = outcome.map_err(|e| sim_error(&e))?;
     let mut columns = Vec::new();
     let mut arrays = Vec::new();
     for (name, column) in result.series.iter() {
@@ -637,6 +684,7 @@ pub fn run_scenario(
         columns,
         arrays,
         summary: summary_dict(py, &result)?.unbind(),
+        metrics: metrics_dict(py, &metrics)?.unbind(),
         plans: plan_list.unbind(),
         rows: result.series.len(),
     })

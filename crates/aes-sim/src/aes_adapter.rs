@@ -30,6 +30,8 @@
 //! refused by the core's `TargetSet`; the adapter reports the number it
 //! could not pass as `aes.adapter_dropped`.
 
+use std::borrow::Cow;
+
 use aes_core::aes::{Aes, AesConfig, EgoState, Faults, StepInput, StepOutput};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M};
 use aes_core::math::{abs, atan2, hypot};
@@ -246,46 +248,120 @@ impl Controller for AesController {
                 aes_core::control::ControlMode::Steering | aes_core::control::ControlMode::Combined
             )
         );
-        let flag = |b: bool| if b { 1.0 } else { 0.0 };
         ActuatorRequest {
             road_wheel_angle_rad: steers.then_some(out.steering_angle_rad),
             brake_force_n: out.brake_forces_n,
             intervening: out.state.is_intervening(),
-            status: vec![
-                ("aes.state".into(), state_code(out.state)),
-                ("aes.ttc_s".into(), out.ttc_s),
-                ("aes.tte_s".into(), out.tte_s),
-                ("aes.lateral_error_m".into(), out.lateral_error_m),
-                ("aes.heading_error_rad".into(), out.heading_error_rad),
-                ("aes.yaw_moment_nm".into(), out.yaw_moment_nm),
-                ("aes.steering_command_rad".into(), out.steering_angle_rad),
-                ("aes.replanned".into(), flag(out.replanned)),
-                (
-                    "aes.active_path_invalid".into(),
-                    flag(out.active_path_invalid),
-                ),
-                (
-                    "aes.paths_planned".into(),
-                    aes_core::math::to_f64(out.paths_planned),
-                ),
-                (
-                    "aes.paths_feasible".into(),
-                    aes_core::math::to_f64(out.paths_feasible),
-                ),
-                (
-                    "aes.targets_in_range".into(),
-                    aes_core::math::to_f64(out.targets_in_range),
-                ),
-                (
-                    "aes.adapter_dropped".into(),
-                    aes_core::math::to_f64(dropped),
-                ),
-                (
-                    "aes.manoeuvre_time_s".into(),
-                    out.manoeuvre_time_s.unwrap_or(f64::NAN),
-                ),
-            ],
+            status: AesStatus::of(&out, dropped).channels().collect(),
         }
+    }
+}
+
+/// The AES's status of one cycle: the `aes.*` status channels
+/// ([`Self::CHANNELS`], values by position in [`Self::values`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AesStatus {
+    /// State after the cycle (channel: [`state_code`]).
+    pub state: AesState,
+    /// TTC of the selected path, s (∞ in regulation).
+    pub ttc_s: f64,
+    /// TTE of the selected path, s.
+    pub tte_s: f64,
+    /// Lateral tracking error, m.
+    pub lateral_error_m: f64,
+    /// Heading tracking error, rad.
+    pub heading_error_rad: f64,
+    /// Yaw moment command, N·m.
+    pub yaw_moment_nm: f64,
+    /// Steering command, rad.
+    pub steering_command_rad: f64,
+    /// Switched to a replanned path this cycle.
+    pub replanned: bool,
+    /// The active path failed its validity check this cycle.
+    pub active_path_invalid: bool,
+    /// Paths planned this cycle.
+    pub paths_planned: usize,
+    /// Of which feasible.
+    pub paths_feasible: usize,
+    /// Targets within range.
+    pub targets_in_range: usize,
+    /// Sensed objects the adapter could not pass (capacity).
+    pub adapter_dropped: usize,
+    /// Time since the manoeuvre started, s (NaN outside one).
+    pub manoeuvre_time_s: Option<f64>,
+}
+
+impl AesStatus {
+    /// The channel names (without the runner's `status.` prefix), in the
+    /// order of [`Self::values`].
+    pub const CHANNELS: [&'static str; 14] = [
+        "aes.state",
+        "aes.ttc_s",
+        "aes.tte_s",
+        "aes.lateral_error_m",
+        "aes.heading_error_rad",
+        "aes.yaw_moment_nm",
+        "aes.steering_command_rad",
+        "aes.replanned",
+        "aes.active_path_invalid",
+        "aes.paths_planned",
+        "aes.paths_feasible",
+        "aes.targets_in_range",
+        "aes.adapter_dropped",
+        "aes.manoeuvre_time_s",
+    ];
+
+    /// The status of the cycle that gave `out`, with `dropped` objects the
+    /// adapter could not pass.
+    #[must_use]
+    pub fn of(out: &StepOutput, dropped: usize) -> Self {
+        Self {
+            state: out.state,
+            ttc_s: out.ttc_s,
+            tte_s: out.tte_s,
+            lateral_error_m: out.lateral_error_m,
+            heading_error_rad: out.heading_error_rad,
+            yaw_moment_nm: out.yaw_moment_nm,
+            steering_command_rad: out.steering_angle_rad,
+            replanned: out.replanned,
+            active_path_invalid: out.active_path_invalid,
+            paths_planned: out.paths_planned,
+            paths_feasible: out.paths_feasible,
+            targets_in_range: out.targets_in_range,
+            adapter_dropped: dropped,
+            manoeuvre_time_s: out.manoeuvre_time_s,
+        }
+    }
+
+    /// The channel values, in the order of [`Self::CHANNELS`] (flags 0/1,
+    /// counts as floats, no manoeuvre time as NaN).
+    #[must_use]
+    pub fn values(&self) -> [f64; 14] {
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        [
+            state_code(self.state),
+            self.ttc_s,
+            self.tte_s,
+            self.lateral_error_m,
+            self.heading_error_rad,
+            self.yaw_moment_nm,
+            self.steering_command_rad,
+            flag(self.replanned),
+            flag(self.active_path_invalid),
+            aes_core::math::to_f64(self.paths_planned),
+            aes_core::math::to_f64(self.paths_feasible),
+            aes_core::math::to_f64(self.targets_in_range),
+            aes_core::math::to_f64(self.adapter_dropped),
+            self.manoeuvre_time_s.unwrap_or(f64::NAN),
+        ]
+    }
+
+    /// (name, value) pairs for [`ActuatorRequest::status`] (names borrowed).
+    pub fn channels(&self) -> impl Iterator<Item = (Cow<'static, str>, f64)> {
+        Self::CHANNELS
+            .into_iter()
+            .zip(self.values())
+            .map(|(name, value)| (Cow::Borrowed(name), value))
     }
 }
 

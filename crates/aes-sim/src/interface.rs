@@ -2,6 +2,8 @@
 //! closed loop ([`crate::runner`]) and a controller ([`crate::controllers`],
 //! [`crate::aes_adapter`], a closure, or Python). Depends on neither side.
 
+use std::borrow::Cow;
+
 use aes_core::math::sin_cos;
 
 use crate::perception::{SensedObstacle, SensedTarget};
@@ -101,8 +103,11 @@ pub struct ActuatorRequest {
     pub brake_force_n: [f64; WHEELS],
     /// Whether the controller is intervening (defines the activation time).
     pub intervening: bool,
-    /// Free-form numeric status, logged as `status.<name>` channels.
-    pub status: Vec<(String, f64)>,
+    /// Numeric status, logged as `status.<name>` channels in this order.
+    /// A fixed name (`"aes.state".into()`) is borrowed, not allocated; a
+    /// controller with a fixed set of channels builds them from a typed
+    /// record (e.g. [`crate::aes_adapter::AesStatus`]).
+    pub status: Vec<(Cow<'static, str>, f64)>,
 }
 
 /// A controller called at the controller cycle.

@@ -13,6 +13,7 @@
 //! | [`aes_adapter`] | the core's `Aes` as a [`Controller`]                   |
 //! | [`recorder`]    | the AES with its path sets and the monitor TTC recorded |
 //! | [`results`]     | columnar time series and summary                       |
+//! | [`metrics`]     | the key figures of a run (`aes simulate --json`)       |
 //! | [`geometry`]    | exact box–box and segment–box tests (ground truth)     |
 //!
 //! Conventions: SI units, ISO 8855 axes (x forward, y left, z up, yaw
@@ -42,6 +43,7 @@ pub mod controllers;
 pub mod error;
 pub mod geometry;
 pub mod interface;
+pub mod metrics;
 pub mod perception;
 pub mod plant;
 pub mod recorder;
@@ -51,10 +53,11 @@ pub mod scenario;
 pub mod targets;
 mod toml_path;
 
-pub use aes_adapter::AesController;
+pub use aes_adapter::{AesController, AesStatus};
 pub use catalog::{catalog, DEFAULT_SCENARIO};
 pub use controllers::{AebBaseline, NoIntervention};
 pub use error::SimError;
+pub use metrics::RunMetrics;
 pub use recorder::{AesRecorder, PlanEvent, PlanSnapshot};
 pub use results::{SimResult, Summary, TimeSeries};
 pub use runner::{

@@ -1,5 +1,6 @@
 //! Results of a run: a columnar time series and a summary.
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use serde::Serialize;
@@ -90,6 +91,56 @@ impl TimeSeries {
             }
         }
         self.rows = self.rows.saturating_add(1);
+    }
+
+    /// Appends one row given by position: `fixed` under `fixed_names`, then
+    /// `status` under `status_prefix` + its names. The usual row (the same
+    /// channels as the known columns, in their order) is written without
+    /// allocating; otherwise as [`Self::push_row`] (new channels are added,
+    /// missing ones get NaN). Values beyond `fixed_names` are ignored.
+    pub fn push_record(
+        &mut self,
+        fixed_names: &[String],
+        fixed: &[f64],
+        status_prefix: &str,
+        status: &[(Cow<'static, str>, f64)],
+    ) {
+        let n = fixed_names.len().min(fixed.len());
+        let same = self.names.len() == n.saturating_add(status.len())
+            && self
+                .names
+                .iter()
+                .zip(fixed_names.iter().take(n))
+                .all(|(a, b)| a == b)
+            && self
+                .names
+                .iter()
+                .skip(n)
+                .zip(status)
+                .all(|(a, (b, _))| a.strip_prefix(status_prefix) == Some(b.as_ref()));
+        if same {
+            let values = fixed
+                .iter()
+                .take(n)
+                .copied()
+                .chain(status.iter().map(|(_, v)| *v));
+            for (column, value) in self.columns.iter_mut().zip(values) {
+                column.push(value);
+            }
+            self.rows = self.rows.saturating_add(1);
+            return;
+        }
+        let row: Vec<(String, f64)> = fixed_names
+            .iter()
+            .zip(fixed)
+            .map(|(name, v)| (name.clone(), *v))
+            .chain(
+                status
+                    .iter()
+                    .map(|(name, v)| (format!("{status_prefix}{name}"), *v)),
+            )
+            .collect();
+        self.push_row(&row);
     }
 
     /// Linear interpolation of `name` at time `t_s` (on the `time_s`

@@ -32,6 +32,7 @@ use crate::plant::{Plant, PlantCommand, PlantState};
 use crate::results::{SimResult, Summary, TimeSeries};
 use crate::scenario::{Scenario, TargetKind};
 use crate::targets::{ego_gap_m, TargetMotion, TargetPose};
+pub use logging::{CycleRecord, TargetRecord, WheelRecord};
 pub use tracking::ego_body_obb;
 use tracking::Tracker;
 
@@ -53,6 +54,12 @@ pub struct Simulation {
     input: ControllerInput,
     visible_now: Vec<bool>,
     series: TimeSeries,
+    /// Names of the fixed channels (computed once).
+    channels: Vec<String>,
+    /// The fixed channels of the row being logged.
+    record: CycleRecord,
+    /// Their values by position (reused).
+    row: Vec<f64>,
     tracker: Tracker,
     last_request: ActuatorRequest,
     controller_name: String,
@@ -148,6 +155,9 @@ impl Simulation {
             input: ControllerInput::default(),
             visible_now: Vec::new(),
             series: TimeSeries::new(),
+            channels: CycleRecord::channel_names(scenario.targets.len()),
+            record: CycleRecord::default(),
+            row: Vec::new(),
             tracker: Tracker::new(scenario.targets.len()),
             last_request: ActuatorRequest::default(),
             controller_name: String::from("controller"),
