@@ -1,5 +1,6 @@
 """Determinism across builds: the fixed closed-loop scenario of
-``probe/no-std/src/scenario.rs``, mirrored here operation by operation
+``crates/aes-testkit/src/determinism.rs`` (which the ``no_std`` probe
+links), mirrored here operation by operation
 through the Python bindings (a build in which serde's ``std`` feature is
 enabled), hashes every output bit exactly like the ``no_std`` probe
 staticlib does; the probe is built with ``cargo`` and linked into its C
@@ -8,7 +9,11 @@ driver (``probe/no-std/driver/main.c``) by this test.
 The plant and the world use only ``+ - * /`` and comparisons, in the same
 order as the Rust source, so Python floats (IEEE binary64, no fused
 multiply-add) reproduce them bit for bit and every difference in the hash
-comes from the core. Keep this file in sync with ``scenario.rs``."""
+comes from the core. Keep this file in sync with ``determinism.rs``.
+
+This is a second implementation of the test kit's plant on purpose: the
+Python build is checked against the probe only if Python computes the
+inputs itself, through the public bindings, as a user's script would."""
 
 from __future__ import annotations
 

@@ -10,8 +10,9 @@ use aes_core::collision::swept_body::{grown, swept_growth};
 use aes_core::drivable::DrivableSpace;
 use aes_core::geometry::Obb;
 use aes_core::planner::{plan_paths, PathSet, PlanInput};
-use aes_core::target::{Target, TargetKind, TargetSet};
+use aes_core::target::{Target, TargetSet};
 use aes_core::{AesError, Tuning, Vehicle};
+use aes_testkit::world::{small_target, target_in_vehicle_frame, test_road};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -27,31 +28,11 @@ pub struct Scene {
     pub ego: EgoState,
 }
 
-/// A 0.5 m × 0.5 m target: a pedestrian walking at `speed_mps` when it
-/// moves, else a static object.
-fn small_target(x_m: f64, y_m: f64, heading_rad: f64, speed_mps: Option<f64>) -> Target {
-    Target {
-        x_m,
-        y_m,
-        heading_rad,
-        speed_mps: speed_mps.unwrap_or(0.0),
-        length_m: 0.5,
-        width_m: 0.5,
-        yaw_rate_radps: 0.0,
-        accel_mps2: 0.0,
-        kind: if speed_mps.is_some() {
-            TargetKind::Pedestrian
-        } else {
-            TargetKind::Static
-        },
-    }
-}
-
 /// `targets` on the benches' road: ego at 20 m/s, drivable −1.75…+5.25 m.
 fn on_the_road(targets: TargetSet) -> Result<Scene, AesError> {
     Ok(Scene {
         targets,
-        drivable: DrivableSpace::new(5.25, -1.75, 0.5, 80.0, 0.0)?,
+        drivable: test_road(0.0)?,
         ego: EgoState {
             speed_mps: 20.0,
             ..EgoState::default()
@@ -219,15 +200,9 @@ pub fn realistic_pairs(scene: &Scene) -> Result<Vec<(Obb, Obb)>, AesError> {
 /// Targets given in a fixed world frame, expressed in the vehicle frame of
 /// an ego at `ego` (same world frame).
 fn to_vehicle_frame(world: &TargetSet, ego: &EgoState) -> Result<TargetSet, AesError> {
-    let (s, c) = ego.heading_rad.sin_cos();
     let mut out = TargetSet::new();
     for tracked in world.iter() {
-        let mut t = *tracked.target();
-        let (dx, dy) = (t.x_m - ego.x_m, t.y_m - ego.y_m);
-        t.x_m = c * dx + s * dy;
-        t.y_m = -s * dx + c * dy;
-        t.heading_rad -= ego.heading_rad;
-        out.push(t)?;
+        out.push(target_in_vehicle_frame(tracked.target(), ego))?;
     }
     Ok(out)
 }
@@ -275,11 +250,10 @@ pub fn regulating_aes() -> Result<(Aes, TargetSet, DrivableSpace, EgoState, f64)
             ego.x_m = 20.0 * t;
         }
         let targets = to_vehicle_frame(&world, &ego)?;
+        let drivable = test_road(ego.y_m)?;
         if regulating == 50 {
-            let drivable = DrivableSpace::new(5.25 - ego.y_m, -1.75 - ego.y_m, 0.5, 80.0, 0.0)?;
             return Ok((aes, targets, drivable, ego, t));
         }
-        let drivable = DrivableSpace::new(5.25 - ego.y_m, -1.75 - ego.y_m, 0.5, 80.0, 0.0)?;
         let mut input = StepInput::nominal(t, ego, &targets, &drivable);
         input.heading_to_road_rad = ego.heading_rad;
         let out = aes.step(&input);

@@ -13,92 +13,21 @@
 
 use aes_core::aes::{Aes, AesConfig, EgoState, StepInput, StepOutput};
 use aes_core::control::ControlMode;
-use aes_core::drivable::DrivableSpace;
 use aes_core::geometry::Obb;
 use aes_core::state_machine::AesState;
 use aes_core::target::{Target, TargetKind, TargetSet};
 use aes_core::{Tuning, Vehicle};
+use aes_testkit::harness::compressed_states as compressed;
+use aes_testkit::plant::{KinematicPlant, SteeringActuator};
+use aes_testkit::world::{test_road, Walker};
 
-/// A pedestrian in the world (odometry) frame, moving with constant velocity.
-#[derive(Clone, Copy)]
-struct Walker {
-    x_m: f64,
-    y_m: f64,
-    vx_mps: f64,
-    vy_mps: f64,
-}
-
-/// Kinematic single-track plant with first-order yaw response: the yaw rate
-/// follows the steady-state value of the commanded road-wheel angle and yaw
-/// moment (linear single-track model), which is enough to close the loop.
-struct Plant {
-    ego: EgoState,
-    vehicle: Vehicle,
-}
-
-impl Plant {
-    fn new(speed_mps: f64) -> Self {
-        Self {
-            ego: EgoState {
-                speed_mps,
-                ..EgoState::default()
-            },
-            vehicle: Vehicle::passenger_car(),
-        }
-    }
-
-    /// Advances by `dt` with the commands of `out`.
-    fn advance(&mut self, out: &StepOutput, dt: f64) {
-        let v = &self.vehicle;
-        let u = self.ego.speed_mps.max(0.1);
-        let l = v.wheelbase_m();
-        let k = v.understeer_gradient_rad_per_mps2();
-        // Steady-state curvature from δ and from M (linear single track).
-        let (cf, cr) = (
-            v.cornering_stiffness_front_n_per_rad,
-            v.cornering_stiffness_rear_n_per_rad,
-        );
-        let (a, b) = (v.cog_to_front_axle_m, v.cog_to_rear_axle_m);
-        let rho_delta = out.steering_angle_rad / (l + k * u * u);
-        let rho_m = out.yaw_moment_nm * (cf + cr)
-            / (cf * cr * l * l - v.mass_kg * u * u * (a * cf - b * cr));
-        let target_rate = u * (rho_delta + rho_m);
-        // First-order yaw response, 0.15 s.
-        let r = self.ego.yaw_rate_radps
-            + (target_rate - self.ego.yaw_rate_radps) * (dt / 0.15).min(1.0);
-        let braking: f64 = out.brake_forces_n.iter().sum();
-        let ax = -braking / v.mass_kg;
-        self.ego.yaw_rate_radps = r;
-        self.ego.accel_x_mps2 = ax;
-        self.ego.accel_y_mps2 = u * r;
-        self.ego.heading_rad += r * dt;
-        self.ego.x_m += u * self.ego.heading_rad.cos() * dt;
-        self.ego.y_m += u * self.ego.heading_rad.sin() * dt;
-        self.ego.speed_mps = (self.ego.speed_mps + ax * dt).max(0.0);
-    }
-}
-
+/// The walker as a pedestrian in the vehicle frame (also while it stands:
+/// the kit's [`Walker::seen_from`] makes a standing one a static object).
 fn walker_in_vehicle_frame(ego: &EgoState, w: &Walker) -> Target {
-    let (s, c) = ego.heading_rad.sin_cos();
-    let (dx, dy) = (w.x_m - ego.x_m, w.y_m - ego.y_m);
-    let (vx, vy) = (c * w.vx_mps + s * w.vy_mps, -s * w.vx_mps + c * w.vy_mps);
     Target {
-        x_m: c * dx + s * dy,
-        y_m: -s * dx + c * dy,
-        heading_rad: vy.atan2(vx),
-        speed_mps: vx.hypot(vy),
-        length_m: 0.5,
-        width_m: 0.5,
-        yaw_rate_radps: 0.0,
-        accel_mps2: 0.0,
         kind: TargetKind::Pedestrian,
+        ..w.seen_from(ego)
     }
-}
-
-/// Road: straight, ego lane centred on y = 0, 3.5 m lanes, one free lane to
-/// the left; the road frame of the drivable space is re-centred on the ego.
-fn drivable_for(ego: &EgoState) -> DrivableSpace {
-    DrivableSpace::new(5.25 - ego.y_m, -1.75 - ego.y_m, 0.5, 80.0, 0.0).unwrap()
 }
 
 struct Run {
@@ -116,7 +45,12 @@ fn run(walker: Walker, change: Option<(f64, Walker)>, duration_s: f64) -> Run {
         ..AesConfig::standard(vehicle, tuning)
     })
     .unwrap();
-    let mut plant = Plant::new(20.0);
+    // The kit's kinematic plant with road wheels that follow the command at
+    // once (the lagged actuator is the robustness tests' plant).
+    let mut plant = KinematicPlant {
+        actuator: SteeringActuator::Ideal,
+        ..KinematicPlant::new(20.0)
+    };
     let mut w = walker;
     let dt = 0.01;
     let mut states = Vec::new();
@@ -138,7 +72,7 @@ fn run(walker: Walker, change: Option<(f64, Walker)>, duration_s: f64) -> Run {
         targets
             .push(walker_in_vehicle_frame(&plant.ego, &w))
             .unwrap();
-        let drivable = drivable_for(&plant.ego);
+        let drivable = test_road(plant.ego.y_m).unwrap();
         let mut input = StepInput::nominal(t, plant.ego, &targets, &drivable);
         input.heading_to_road_rad = plant.ego.heading_rad;
         let out = aes.step(&input);
@@ -149,11 +83,10 @@ fn run(walker: Walker, change: Option<(f64, Walker)>, duration_s: f64) -> Run {
             .all(|f| f.is_finite() && *f >= 0.0));
         states.push(out.state);
         outputs.push(out);
-        plant.advance(&out, dt);
-        w.x_m += w.vx_mps * dt;
-        w.y_m += w.vy_mps * dt;
+        plant.advance(&vehicle, &out, 0.0, dt);
+        w.advance(dt);
         // Clearance between the real bodies.
-        let v = &plant.vehicle;
+        let v = &vehicle;
         let (s, c) = plant.ego.heading_rad.sin_cos();
         let off = v.body_center_offset_m();
         let ego_box = Obb::new(
@@ -250,15 +183,6 @@ fn base_trigger_time_s() -> f64 {
     first(&base.states, AesState::InRegulation).unwrap() as f64 * 0.01
 }
 
-fn compressed(states: &[AesState]) -> Vec<AesState> {
-    states.iter().fold(Vec::new(), |mut v: Vec<AesState>, s| {
-        if v.last() != Some(s) {
-            v.push(*s);
-        }
-        v
-    })
-}
-
 #[test]
 fn target_moving_into_the_active_path_forces_a_replan_and_is_still_avoided() {
     // Once the manoeuvre runs, the pedestrian starts walking to the left
@@ -287,7 +211,7 @@ fn target_moving_into_the_active_path_forces_a_replan_and_is_still_avoided() {
         "replans {}, clearance {:.3} m, states {:?}",
         r.aes.replans(),
         r.min_clearance_m,
-        compressed(&r.states)
+        compressed(r.states.iter().copied())
     );
     assert!(
         r.outputs.iter().any(|o| o.active_path_invalid),
@@ -332,7 +256,7 @@ fn no_feasible_replan_aborts() {
         )),
         4.0,
     );
-    eprintln!("states {:?}", compressed(&r.states));
+    eprintln!("states {:?}", compressed(r.states.iter().copied()));
     let abort = first(&r.states, AesState::Aborted).expect("never aborted");
     assert_eq!(
         r.outputs[abort].reason,
@@ -372,7 +296,7 @@ fn no_feasible_path_never_regulates() {
                 })
                 .unwrap();
         }
-        let drivable = DrivableSpace::new(5.25, -1.75, 0.5, 80.0, 0.0).unwrap();
+        let drivable = test_road(0.0).unwrap();
         let out = aes.step(&StepInput::nominal(t, ego, &targets, &drivable));
         assert_ne!(
             out.state,
@@ -406,7 +330,7 @@ fn a_step_allocates_nothing() {
             })
             .unwrap();
     }
-    let drivable = DrivableSpace::new(5.25, -1.75, 0.5, 80.0, 0.0).unwrap();
+    let drivable = test_road(0.0).unwrap();
     let ego = EgoState {
         speed_mps: 20.0,
         ..EgoState::default()

@@ -29,6 +29,7 @@ use aes_core::control::{
 };
 use aes_core::path::PathSample;
 use aes_core::{Tuning, Vehicle};
+use aes_testkit::strategies::control_mode;
 use nalgebra::{Complex, Matrix2, Matrix4};
 use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -930,14 +931,6 @@ fn step_does_not_allocate() {
     }
 }
 
-fn any_mode() -> impl Strategy<Value = ControlMode> {
-    prop_oneof![
-        Just(ControlMode::Steering),
-        Just(ControlMode::Braking),
-        Just(ControlMode::Combined)
-    ]
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(512))]
     #[test]
@@ -946,7 +939,7 @@ proptest! {
             4 => -50.0f64..50.0,
             1 => prop::num::f64::ANY,
         ]),
-        mode in any_mode(),
+        mode in control_mode(),
         ok in (any::<bool>(), any::<bool>()),
         corrupt in 0usize..400,
         corrupt_value in prop::num::f64::ANY,

@@ -13,7 +13,7 @@
     clippy::arithmetic_side_effects
 )]
 
-use aes_core::capability::{estimate_capabilities, CapabilityInput, Scenario};
+use aes_core::capability::{estimate_capabilities, CapabilityInput};
 use aes_core::control::allocation::yaw_moment_of_forces_nm;
 use aes_core::control::controller::STEERING_ACTUATOR_TIME_CONSTANT_S;
 use aes_core::control::{
@@ -32,48 +32,10 @@ use aes_core::selection::{monitor_active, resample_fine, FinePath};
 use aes_core::target::{Target, TargetKind, TargetSet};
 use aes_core::trigger::{time_to_collision_s, trigger_decision, TriggerDecision};
 use aes_core::{Tuning, Vehicle};
+use aes_testkit::strategies::{
+    capability_scenario as scenario, control_mode as mode, hostile, mostly,
+};
 use proptest::prelude::*;
-
-fn special() -> impl Strategy<Value = f64> {
-    prop::sample::select(vec![
-        f64::NAN,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        0.0,
-        -0.0,
-        f64::MAX,
-        f64::MIN,
-        f64::MIN_POSITIVE,
-        5e-324,
-        -5e-324,
-        1e300,
-        -1e300,
-        1e15,
-        -1.0,
-    ])
-}
-
-/// A hostile float.
-fn hostile() -> impl Strategy<Value = f64> {
-    prop_oneof![special(), prop::num::f64::ANY]
-}
-
-/// Mostly a plausible value in `range`, sometimes hostile.
-fn mostly(range: core::ops::Range<f64>) -> impl Strategy<Value = f64> {
-    prop_oneof![3 => range, 1 => hostile()]
-}
-
-fn scenario() -> impl Strategy<Value = Scenario> {
-    (1..=6_u8).prop_map(|n| Scenario::from_number(n).unwrap())
-}
-
-fn mode() -> impl Strategy<Value = ControlMode> {
-    prop::sample::select(vec![
-        ControlMode::Steering,
-        ControlMode::Braking,
-        ControlMode::Combined,
-    ])
-}
 
 fn plan_input() -> impl Strategy<Value = PlanInput> {
     (

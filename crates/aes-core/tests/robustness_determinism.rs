@@ -1,6 +1,6 @@
 //! Determinism across builds: the fixed closed-loop scenario of
-//! `probe/no-std/src/scenario.rs` (included here by path, so this std build
-//! runs the very same source) gives bit-identical outputs here and in the
+//! `aes_testkit::determinism` (the probe links the same crate without
+//! `std`, so this std build runs the very same source) gives bit-identical outputs here and in the
 //! `no_std` probe staticlib, linked into the C driver
 //! `probe/no-std/driver/main.c` (built by this test with the toolchain's
 //! `cargo` and `cc`). The probe is its own workspace: no feature of this
@@ -16,9 +16,7 @@
     clippy::arithmetic_side_effects
 )]
 
-#[path = "../../../probe/no-std/src/scenario.rs"]
-#[allow(dead_code, clippy::as_conversions)]
-mod scenario;
+use aes_testkit::determinism as scenario;
 
 use std::path::PathBuf;
 use std::process::Command;

@@ -1,9 +1,9 @@
 //! Faults as first-class inputs of `Aes::step`, each in the closed loop of
-//! `robustness_support` (a pedestrian standing 45 m ahead of an ego at
+//! `aes_testkit::harness` (a pedestrian standing 45 m ahead of an ego at
 //! 20 m/s, evaded to the left): what the state and the commands do under a
 //! perception failure, stale and jumping timestamps, a flickering target,
 //! brake and steering actuator faults, and a driver override. Every cycle of
-//! every test is also checked against the invariants of `aes-fuzz`.
+//! every test is also checked against `aes_testkit::invariants`.
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,
@@ -12,19 +12,17 @@
     clippy::arithmetic_side_effects
 )]
 
-mod robustness_support;
-
 use aes_core::aes::{InputIssue, TimeIssue, MAX_TIME_GAP_CYCLES};
 use aes_core::capability::Scenario;
 use aes_core::control::ControlMode;
 use aes_core::state_machine::{AesState, TransitionReason as R};
-use robustness_support::{compressed, standing_pedestrian, Sim, Walker};
+use aes_testkit::harness::{compressed, Sim, Walker};
 
 /// The base case for `mode` (12 m/s in the braking mode, see [`regulating`]).
 fn base_case(mode: ControlMode) -> Sim {
-    let mut sim = Sim::new(mode, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(mode, vec![Walker::standing_pedestrian()]);
     if mode == ControlMode::Braking {
-        sim.ego.speed_mps = 12.0;
+        sim.plant.ego.speed_mps = 12.0;
     }
     sim
 }
@@ -96,7 +94,7 @@ fn a_short_perception_loss_does_not_end_the_manoeuvre() {
 
 #[test]
 fn perception_loss_outside_regulation_goes_to_standby_and_plans_nothing() {
-    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     sim.run_until(AesState::Monitoring, 10).unwrap();
     for _ in 0..50 {
         let out = sim.step_with(|c| c.perception_ok = false);
@@ -156,7 +154,7 @@ fn a_short_stale_burst_is_bridged_and_the_manoeuvre_completes() {
 
 #[test]
 fn a_small_step_back_in_time_is_stale_and_keeps_the_reference() {
-    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     sim.run_until(AesState::Monitoring, 10).unwrap();
     sim.step();
     let last = sim.time_s - sim.dt();
@@ -202,7 +200,7 @@ fn a_time_jump_beyond_the_gap_aborts_the_manoeuvre_and_a_smaller_one_does_not() 
 
 #[test]
 fn a_clock_reset_backwards_resynchronises_after_one_stale_cycle() {
-    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     sim.run_until(AesState::Monitoring, 10).unwrap();
     let out = sim.step_with(|c| c.time_s -= 100.0);
     assert_eq!(
@@ -222,10 +220,10 @@ fn a_clock_reset_backwards_resynchronises_after_one_stale_cycle() {
 #[test]
 fn a_time_jump_outside_regulation_starts_nothing_in_that_cycle() {
     // Drive to the cycle before the trigger, then jump: no start that cycle.
-    let mut probe = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut probe = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     probe.run_until(AesState::InRegulation, 400).unwrap();
     let trigger_cycle = probe.outputs.len() - 1;
-    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     for _ in 0..trigger_cycle {
         sim.step();
     }
@@ -237,7 +235,7 @@ fn a_time_jump_outside_regulation_starts_nothing_in_that_cycle() {
 
 /// Pedestrian present in the object list only when `present(k)`.
 fn flicker_run(present: impl Fn(usize) -> bool, cycles: usize) -> Sim {
-    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     for k in 0..cycles {
         sim.step_with(|c| {
             if !present(k) {
@@ -327,7 +325,7 @@ fn a_flickering_target_in_regulation_changes_nothing() {
 
 #[test]
 fn a_brake_fault_in_combined_mode_plans_and_steers_with_steering_only() {
-    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     let mut started = false;
     for _ in 0..500 {
         let out = sim.step_with(|c| c.faults.brake_actuator_fault = true);
@@ -346,7 +344,7 @@ fn a_brake_fault_in_combined_mode_plans_and_steers_with_steering_only() {
 
 #[test]
 fn a_steering_fault_in_combined_mode_plans_with_the_braking_capability() {
-    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     sim.run_until(AesState::Monitoring, 10).unwrap();
     let out = sim.step_with(|c| c.faults.steering_actuator_fault = true);
     assert!(out.paths_planned > 0);
@@ -476,7 +474,7 @@ fn a_driver_override_ends_the_intervention_and_hands_back_at_once() {
 
 #[test]
 fn an_override_before_the_trigger_inhibits_the_start_but_not_the_warning() {
-    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     for _ in 0..300 {
         let out = sim.step_with(|c| c.driver_override = true);
         assert_ne!(out.state, AesState::InRegulation);
@@ -487,7 +485,7 @@ fn an_override_before_the_trigger_inhibits_the_start_but_not_the_warning() {
 
 #[test]
 fn an_invalid_measured_angle_is_not_passed_through_and_a_valid_one_is() {
-    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     sim.run_until(AesState::Monitoring, 10).unwrap();
     for (angle, expected) in [
         (0.3, 0.3),
@@ -730,7 +728,7 @@ fn an_implausible_target_in_regulation_neither_invalidates_nor_replans() {
 #[test]
 fn odometry_poses_beyond_the_resolution_bounds_are_input_issues() {
     use aes_core::aes::{MAX_HEADING_RAD, MAX_ODOMETRY_POSITION_M};
-    let mut sim = Sim::new(ControlMode::Combined, vec![standing_pedestrian()]);
+    let mut sim = Sim::new(ControlMode::Combined, vec![Walker::standing_pedestrian()]);
     sim.run_until(AesState::Monitoring, 10).unwrap();
     let next_up = |x: f64| f64::from_bits(x.to_bits() + 1);
     for (field, value, invalid) in [

@@ -1,10 +1,10 @@
 //! Property tests of `Aes::step` sequences: the closed loop of
-//! `robustness_support` (a pedestrian ahead, chosen by proptest, an ego at
+//! `aes_testkit::harness` (a pedestrian ahead, chosen by proptest, an ego at
 //! 8–30 m/s (8–14 m/s in the braking mode), any actuation mode) with hostile values poked into random
 //! cycles — NaN, ±∞, ±0, ±`f64::MAX`, subnormals, huge and negative numbers
 //! in every ego field, the time, the heading to the road, the driver's angle
 //! and μ; repeated, backward and jumping times; fault and override episodes;
-//! extreme targets. Every cycle must satisfy the invariants of `aes-fuzz`
+//! extreme targets. Every cycle must satisfy `aes_testkit::invariants`
 //! (no panic, finite commands within the steering and brake limits, nothing
 //! commanded when the AES must not act, counters within the capacities).
 //! Proptest shrinks a failure to a minimal poke list.
@@ -16,57 +16,13 @@
     clippy::arithmetic_side_effects
 )]
 
-mod robustness_support;
-
 use aes_core::control::ControlMode;
 use aes_core::state_machine::AesState;
 use aes_core::target::{Target, TargetKind};
+use aes_testkit::harness::{compressed, Cycle, Sim, Walker};
+use aes_testkit::strategies::{control_mode, extreme_non_negative, hostile_or_moderate as hostile};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
-use robustness_support::{Cycle, Sim, Walker};
-
-/// Floats that break naive arithmetic, plus any bit pattern.
-fn hostile() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        prop::sample::select(vec![
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            0.0,
-            -0.0,
-            f64::MAX,
-            f64::MIN,
-            f64::MIN_POSITIVE,
-            5e-324,
-            -5e-324,
-            1e300,
-            -1e300,
-            1e15,
-            -1.0,
-            9_007_199_254_740_993.0,
-        ]),
-        prop::num::f64::ANY,
-        -1e3..1e3_f64,
-    ]
-}
-
-/// Finite values ≥ 0 that `Target::validate` accepts, extreme ones first.
-fn extreme_non_negative() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        prop::sample::select(vec![
-            0.0,
-            5e-324,
-            1e-300,
-            99.999,
-            100.0,
-            500.0,
-            1e6,
-            1e300,
-            f64::MAX
-        ]),
-        0.0..1e3_f64,
-    ]
-}
 
 /// One change to one cycle's inputs.
 #[derive(Clone, Debug)]
@@ -191,21 +147,10 @@ struct Scenario {
 }
 
 fn scenario() -> impl Strategy<Value = Scenario> {
-    let modes = vec![
-        ControlMode::Steering,
-        ControlMode::Braking,
-        ControlMode::Combined,
-    ];
     let walker = (1.5..3.0_f64, -0.8..0.8_f64, -0.5..0.5_f64);
     let pokes = prop::collection::vec((0..350_u16, poke()), 0..12);
-    (
-        prop::sample::select(modes),
-        0.0..1.0_f64,
-        walker,
-        pokes,
-        100..350_u16,
-    )
-        .prop_map(|(mode, speed, (reach_s, y_m, vy_mps), pokes, cycles)| {
+    (control_mode(), 0.0..1.0_f64, walker, pokes, 100..350_u16).prop_map(
+        |(mode, speed, (reach_s, y_m, vy_mps), pokes, cycles)| {
             // Differential braking alone evades only at lower speeds.
             let speed_mps = if mode == ControlMode::Braking {
                 8.0 + 6.0 * speed
@@ -225,12 +170,13 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                 pokes,
                 cycles,
             }
-        })
+        },
+    )
 }
 
 fn run(s: &Scenario) -> Sim {
     let mut sim = Sim::new(s.mode, vec![s.walker]);
-    sim.ego.speed_mps = s.speed_mps;
+    sim.plant.ego.speed_mps = s.speed_mps;
     let mut episodes = Episodes::default();
     let mut previous_time_s = 0.0;
     for k in 0..s.cycles {
@@ -274,7 +220,7 @@ fn the_unpoked_scenarios_reach_regulation() {
             s.mode,
             s.speed_mps,
             s.walker,
-            robustness_support::compressed(&sim.outputs)
+            compressed(&sim.outputs)
         );
         if sim
             .outputs

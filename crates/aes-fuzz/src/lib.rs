@@ -25,11 +25,13 @@
 //! (states visited, manoeuvres started, aborts, replans, input and time
 //! issues) so a run shows that the interesting paths were exercised.
 
-pub mod invariants;
+/// The step invariants live in the test kit (shared with the core's
+/// robustness tests); re-exported under their old path.
+pub use aes_testkit::invariants;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use aes_core::aes::{Aes, AesConfig, EgoState, Faults, InputIssue, StepInput, StepOutput};
+use aes_core::aes::{Aes, AesConfig, EgoState, Faults, InputIssue, StepInput};
 use aes_core::control::ControlMode;
 use aes_core::drivable::DrivableSpace;
 use aes_core::limits::{MAX_PREDICTED_POINTS, MAX_TARGETS};
@@ -39,31 +41,11 @@ use aes_core::{Tuning, Vehicle};
 use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use invariants::{check_step, Previous};
+use aes_testkit::invariants::{check_step, Previous};
+use aes_testkit::plant::KinematicPlant;
+use aes_testkit::world::{target_in_vehicle_frame, test_road};
 
-/// Special values that break naive arithmetic.
-pub const HOSTILE_FLOATS: [f64; 20] = [
-    f64::NAN,
-    f64::INFINITY,
-    f64::NEG_INFINITY,
-    0.0,
-    -0.0,
-    f64::MAX,
-    f64::MIN,
-    f64::MIN_POSITIVE,
-    -f64::MIN_POSITIVE,
-    5e-324,
-    -5e-324,
-    1e300,
-    -1e300,
-    1e-300,
-    1e15,
-    -1e15,
-    9_007_199_254_740_993.0,
-    1e6,
-    -1e6,
-    f64::EPSILON,
-];
+pub use aes_testkit::floats::HOSTILE_FLOATS;
 
 /// A hostile float: one of [`HOSTILE_FLOATS`] or a random bit pattern.
 pub fn hostile_f64<R: Rng + ?Sized>(rng: &mut R) -> f64 {
@@ -169,66 +151,12 @@ struct WorldObject {
     flicker: f64,
 }
 
-/// Kinematic closed-loop plant: steady-state single-track yaw response with
-/// a first-order lag, steering actuator with lag τ and rate limit, brakes
-/// decelerate the mass.
-#[derive(Clone, Copy, Debug)]
-struct Plant {
-    ego: EgoState,
-    /// Actual road-wheel angle, rad.
-    wheel_angle_rad: f64,
-}
-
-impl Plant {
-    fn advance(&mut self, v: &Vehicle, out: &StepOutput, driver_angle_rad: f64, dt: f64) {
-        let u = self.ego.speed_mps.max(0.1);
-        let l = v.wheelbase_m();
-        let k = v.understeer_gradient_rad_per_mps2();
-        let (cf, cr) = (
-            v.cornering_stiffness_front_n_per_rad,
-            v.cornering_stiffness_rear_n_per_rad,
-        );
-        let (a, b) = (v.cog_to_front_axle_m, v.cog_to_rear_axle_m);
-        // Steering actuator: follows the AES command when it steers, the
-        // driver otherwise; lag 0.1 s, rate-limited.
-        let aes_steers = out.state == AesState::InRegulation
-            && matches!(
-                out.active_mode,
-                Some(ControlMode::Steering | ControlMode::Combined)
-            );
-        let target = if aes_steers {
-            out.steering_angle_rad
-        } else {
-            driver_angle_rad
-        };
-        let tau = aes_core::control::controller::STEERING_ACTUATOR_TIME_CONSTANT_S;
-        let rate = ((target - self.wheel_angle_rad) / tau)
-            .clamp(-v.max_road_wheel_rate_radps, v.max_road_wheel_rate_radps);
-        self.wheel_angle_rad += rate * dt;
-        let rho_delta = self.wheel_angle_rad / (l + k * u * u);
-        let rho_m = out.yaw_moment_nm * (cf + cr)
-            / (cf * cr * l * l - v.mass_kg * u * u * (a * cf - b * cr));
-        let target_rate = (u * (rho_delta + rho_m)).clamp(-2.0, 2.0);
-        let r = self.ego.yaw_rate_radps
-            + (target_rate - self.ego.yaw_rate_radps) * (dt / 0.15).min(1.0);
-        let braking: f64 = out.brake_forces_n.iter().sum();
-        let ax = -braking / v.mass_kg;
-        self.ego.yaw_rate_radps = r;
-        self.ego.accel_x_mps2 = ax;
-        self.ego.accel_y_mps2 = (u * r).clamp(-20.0, 20.0);
-        self.ego.heading_rad += r * dt;
-        self.ego.x_m += self.ego.speed_mps * self.ego.heading_rad.cos() * dt;
-        self.ego.y_m += self.ego.speed_mps * self.ego.heading_rad.sin() * dt;
-        self.ego.speed_mps = (self.ego.speed_mps + ax * dt).max(0.0);
-    }
-}
-
 /// One fuzz case (see the crate docs).
 struct Case {
     rng: ChaCha8Rng,
     config: AesConfig,
     aes: Box<Aes>,
-    plant: Plant,
+    plant: KinematicPlant,
     objects: Vec<WorldObject>,
     time_s: f64,
     steps: usize,
@@ -345,12 +273,12 @@ impl Case {
         Self {
             config,
             aes: Box::new(aes),
-            plant: Plant {
-                ego: EgoState {
-                    speed_mps,
-                    ..EgoState::default()
-                },
-                wheel_angle_rad: 0.0,
+            // Yaw rate and lateral acceleration bounded so that hostile
+            // commands cannot spin the plant up.
+            plant: KinematicPlant {
+                max_yaw_rate_radps: 2.0,
+                max_lateral_accel_mps2: 20.0,
+                ..KinematicPlant::new(speed_mps)
             },
             objects,
             time_s: rng.random_range(0.0..1000.0),
@@ -435,16 +363,14 @@ impl Case {
         let mut set = Box::new(TargetSet::new());
         let p = self.hostility;
         let e = self.plant.ego;
-        let (s, c) = e.heading_rad.sin_cos();
         for o in &self.objects {
             if o.flicker > 0.0 && self.rng.random_bool(o.flicker) {
                 continue;
             }
-            let (dx, dy) = (o.x_m - e.x_m, o.y_m - e.y_m);
-            let mut t = Target {
-                x_m: c * dx + s * dy,
-                y_m: -s * dx + c * dy,
-                heading_rad: o.heading_rad - e.heading_rad,
+            let world = Target {
+                x_m: o.x_m,
+                y_m: o.y_m,
+                heading_rad: o.heading_rad,
                 speed_mps: o.speed_mps,
                 length_m: o.length_m,
                 width_m: o.width_m,
@@ -452,6 +378,7 @@ impl Case {
                 accel_mps2: 0.0,
                 kind: o.kind,
             };
+            let mut t = target_in_vehicle_frame(&world, &e);
             let rng = &mut self.rng;
             if rng.random_bool(p) {
                 // Extreme but valid values, or outright invalid ones.
@@ -522,7 +449,7 @@ impl Case {
                 _ => curvature = rng.random_range(-0.02..0.02),
             }
         }
-        let nominal = || DrivableSpace::new(5.25 - y, -1.75 - y, 0.5, 80.0, 0.0);
+        let nominal = || test_road(y);
         let mut space = match DrivableSpace::new(left, right, strip, length, curvature) {
             Ok(space) => space,
             Err(_) => {

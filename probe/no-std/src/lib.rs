@@ -2,7 +2,8 @@
 #![no_std]
 // (No `forbid(unsafe_code)` here: `#[no_mangle]` counts as unsafe; the core itself forbids it.)
 
-pub mod scenario;
+/// The determinism scenario, from the test kit (linked without `std`).
+pub use aes_testkit::determinism as scenario;
 
 use aes_core::aes::{Aes, AesConfig};
 use aes_core::capability::{estimate_capabilities, CapabilityInput, Scenario};

@@ -3,10 +3,11 @@
 //!
 //! The same source runs in three builds:
 //!
-//! - the `no_std` probe staticlib (`aes_probe_scenario_hash`, called from
-//!   the C driver `probe/no-std/driver/main.c`);
+//! - the `no_std` probe staticlib (`aes_probe_scenario_hash` in
+//!   `probe/no-std/src/lib.rs`, called from the C driver
+//!   `probe/no-std/driver/main.c`), which links this crate without `std`;
 //! - the std build of `aes-core`'s integration test
-//!   `crates/aes-core/tests/robustness_determinism.rs` (included by path);
+//!   `crates/aes-core/tests/robustness_determinism.rs`;
 //! - mirrored operation by operation in Python through the bindings
 //!   (`tests/test_safety_determinism.py`), a build in which another crate
 //!   enables `std` for serde.
@@ -14,16 +15,22 @@
 //! The plant and the world use only `+ − × /` and comparisons (no
 //! transcendental function, no fused multiply–add), in an order that the
 //! Python mirror reproduces exactly, so any difference in the hash comes from
-//! the core. Scenario: the ego at 20 m/s, a pedestrian standing in its lane
-//! 45 m ahead (warned, evaded, passed) and a second one crossing far ahead.
+//! the core. That is why this scenario has its own small-angle plant instead
+//! of [`KinematicPlant`](crate::plant::KinematicPlant) (whose sines and
+//! cosines Python's platform `libm` would not reproduce bit for bit); it
+//! shares the actuator ([`rate_limited_lag`]), the steering decision
+//! ([`aes_steers`]), the target and the road with it. Scenario: the ego at
+//! 20 m/s, a pedestrian standing in its lane 45 m ahead (warned, evaded,
+//! passed) and a second one crossing far ahead.
 //!
 //! **Keep `tests/test_safety_determinism.py` in sync with this file.**
 
 use aes_core::aes::{Aes, EgoState, StepInput, StepOutput};
-use aes_core::control::ControlMode;
-use aes_core::drivable::DrivableSpace;
 use aes_core::state_machine::AesState;
-use aes_core::target::{Target, TargetKind, TargetSet};
+use aes_core::target::TargetSet;
+
+use crate::plant::{aes_steers, rate_limited_lag};
+use crate::world::{small_target, test_road};
 
 /// FNV-1a 64-bit offset basis.
 pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
@@ -159,20 +166,15 @@ pub fn run(aes: &mut Aes, steps: u32) -> Option<Summary> {
             let dx = w.x_m - x;
             let dy = w.y_m - y;
             targets
-                .push(Target {
-                    x_m: c * dx + s * dy,
-                    y_m: -s * dx + c * dy,
-                    heading_rad: w.heading_rad - psi,
-                    speed_mps: w.speed_mps,
-                    length_m: 0.5,
-                    width_m: 0.5,
-                    yaw_rate_radps: 0.0,
-                    accel_mps2: 0.0,
-                    kind: TargetKind::Pedestrian,
-                })
+                .push(small_target(
+                    c * dx + s * dy,
+                    -s * dx + c * dy,
+                    w.heading_rad - psi,
+                    Some(w.speed_mps),
+                ))
                 .ok()?;
         }
-        let drivable = DrivableSpace::new(5.25 - y, -1.75 - y, 0.5, 80.0, 0.0).ok()?;
+        let drivable = test_road(y).ok()?;
         let mut input = StepInput::nominal(time_s, ego, &targets, &drivable);
         input.heading_to_road_rad = psi;
         input.driver_steering_angle_rad = delta;
@@ -186,19 +188,12 @@ pub fn run(aes: &mut Aes, steps: u32) -> Option<Summary> {
         }
 
         // Plant.
-        let aes_steers = out.state == AesState::InRegulation
-            && matches!(
-                out.active_mode,
-                Some(ControlMode::Steering | ControlMode::Combined)
-            );
-        let target = if aes_steers {
+        let target = if aes_steers(&out) {
             out.steering_angle_rad
         } else {
             0.0
         };
-        let rate =
-            ((target - delta) / ACTUATOR_TAU_S).clamp(-ACTUATOR_RATE_RADPS, ACTUATOR_RATE_RADPS);
-        delta += rate * DT;
+        delta = rate_limited_lag(delta, target, ACTUATOR_TAU_S, ACTUATOR_RATE_RADPS, DT);
         let rho = delta / (WHEELBASE_M + UNDERSTEER_RAD_PER_MPS2 * u * u)
             + out.yaw_moment_nm * YAW_MOMENT_CURVATURE_PER_NM / (1.0 + 0.01 * u * u);
         r += (u * rho - r) * (DT / YAW_LAG_S);

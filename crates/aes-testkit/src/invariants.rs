@@ -1,9 +1,11 @@
 //! Invariants of one [`Aes::step`](aes_core::aes::Aes::step) cycle, checked
 //! on every output of the fuzz harness and of the property tests.
 //!
-//! This file depends only on `aes_core` and `std` so that the integration
-//! tests of `aes-core` can include it by path (`#[path = ...] mod
-//! invariants;`) without a dependency cycle.
+//! Used by the fuzz harness (`aes-fuzz`), the closed-loop [`harness`] of
+//! the core's robustness tests, and (restated in Python) by
+//! `tests/test_safety_step.py`.
+//!
+//! [`harness`]: crate::harness
 //!
 //! The checks are statements about the physics and the safety policy, not
 //! about the implementation:
@@ -35,6 +37,8 @@ use aes_core::control::{wheel_force_limits_n, ControlMode};
 use aes_core::limits::MAX_PATHS;
 use aes_core::state_machine::AesState;
 use aes_core::trigger::TriggerDecision;
+use std::format;
+use std::string::String;
 
 /// Largest |driver_steering_angle_rad| the step accepts, rad.
 pub const DRIVER_ANGLE_LIMIT_RAD: f64 = 1.5;
