@@ -8,26 +8,21 @@ use aes_core::control::{
 };
 use aes_core::path::PathSample;
 use aes_core::{Tuning, Vehicle};
+use aes_testkit::paths::LaneChange;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 /// A 6 s lane change (3.5 m in 3 s at 20 m/s) on the 0.01 s fine grid,
 /// κ(t) = κ_m·sin(2π t/T) integrated with the midpoint rule.
 fn lane_change_path() -> Vec<PathSample> {
-    let (u, offset, duration, lead, dt) = (20.0, 3.5, 3.0, 0.5, 0.01);
-    let kappa_m = 2.0 * core::f64::consts::PI * offset / (u * u * duration * duration);
-    let w = 2.0 * core::f64::consts::PI / duration;
-    let heading = |t: f64| {
-        let tau = (t - lead).clamp(0.0, duration);
-        u * kappa_m / w * (1.0 - (w * tau).cos())
+    let (u, dt) = (20.0, 0.01);
+    let lane_change = LaneChange {
+        speed_mps: u,
+        offset_m: 3.5,
+        duration_s: 3.0,
+        lead_s: 0.5,
     };
-    let kappa = |t: f64| {
-        let tau = t - lead;
-        if tau > 0.0 && tau < duration {
-            kappa_m * (w * tau).sin()
-        } else {
-            0.0
-        }
-    };
+    let heading = |t: f64| lane_change.heading_rad(t);
+    let kappa = |t: f64| lane_change.curvature_per_m(t);
     let (mut x, mut y) = (0.0, 0.0);
     (0..600)
         .map(|i| {

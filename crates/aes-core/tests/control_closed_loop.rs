@@ -29,6 +29,7 @@ use aes_core::control::{
 };
 use aes_core::path::PathSample;
 use aes_core::{Tuning, Vehicle};
+use aes_testkit::paths::LaneChange;
 use aes_testkit::strategies::control_mode;
 use nalgebra::{Complex, Matrix2, Matrix4};
 use proptest::prelude::*;
@@ -446,20 +447,14 @@ fn lane_change(speed_mps: f64, offset_m: f64, duration_s: f64, dt_s: f64) -> Vec
     let (lead, tail) = (0.5, 2.5);
     let u = speed_mps;
     let t_total = lead + duration_s + tail;
-    let kappa_m = 2.0 * core::f64::consts::PI * offset_m / (u * u * duration_s * duration_s);
-    let w = 2.0 * core::f64::consts::PI / duration_s;
-    let kappa = |t: f64| {
-        let tau = t - lead;
-        if tau > 0.0 && tau < duration_s {
-            kappa_m * (w * tau).sin()
-        } else {
-            0.0
-        }
+    let lane_change = LaneChange {
+        speed_mps: u,
+        offset_m,
+        duration_s,
+        lead_s: lead,
     };
-    let heading = |t: f64| {
-        let tau = (t - lead).clamp(0.0, duration_s);
-        u * kappa_m / w * (1.0 - (w * tau).cos())
-    };
+    let kappa = |t: f64| lane_change.curvature_per_m(t);
+    let heading = |t: f64| lane_change.heading_rad(t);
     let n = (t_total / dt_s).round() as usize;
     let sub = 50;
     let h = dt_s / f64::from(sub);

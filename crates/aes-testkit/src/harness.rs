@@ -126,19 +126,31 @@ impl Sim {
                 .push(w.seen_from(&ego))
                 .unwrap_or_else(|e| panic!("walker refused: {e:?}"));
         }
+        let drivable = test_road(ego.y_m).unwrap_or_else(|e| panic!("off the road: {e:?}"));
+        // The core's healthy cycle (no fault, μ = 1, …), with the road's
+        // heading and the measured road-wheel angle of the plant.
+        let StepInput {
+            driver_override,
+            perception_ok,
+            enable,
+            reset,
+            faults,
+            mu,
+            ..
+        } = StepInput::nominal(self.time_s, ego, &targets, &drivable);
         Cycle {
             time_s: self.time_s,
             ego,
             targets,
-            drivable: test_road(ego.y_m).unwrap_or_else(|e| panic!("off the road: {e:?}")),
+            drivable,
             heading_to_road_rad: ego.heading_rad,
             driver_steering_angle_rad: self.plant.wheel_angle_rad,
-            driver_override: false,
-            perception_ok: true,
-            enable: true,
-            reset: false,
-            faults: Faults::default(),
-            mu: 1.0,
+            driver_override,
+            perception_ok,
+            enable,
+            reset,
+            faults,
+            mu,
         }
     }
 

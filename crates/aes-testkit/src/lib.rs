@@ -6,6 +6,8 @@
 //!   brakes decelerating the mass);
 //! - [`world`]: walkers and the scene builders (world → vehicle frame, the
 //!   straight test road, small targets);
+//! - [`paths`]: the reference lane change of the controller tests and
+//!   benches;
 //! - [`determinism`]: the fixed seeded scenario and the hash of every output
 //!   bit that the std build, the no_std probe and the Python mirror compare;
 //! - with the `std` feature: [`invariants`] of one step, the closed-loop
@@ -24,6 +26,7 @@ extern crate std;
 
 pub mod determinism;
 pub mod floats;
+pub mod paths;
 pub mod plant;
 pub mod world;
 

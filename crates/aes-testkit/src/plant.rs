@@ -58,7 +58,7 @@ pub fn rate_limited_lag(
 
 /// `f64::clamp` without its assertion on the bounds (nothing here may leave
 /// a panic path in the probe): NaN stays NaN, as there.
-fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+pub(crate) fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
     if x < lo {
         lo
     } else if x > hi {
