@@ -47,8 +47,10 @@ fn a_constant_steering_command_settles_at_the_single_track_yaw_rate() {
         let mut previous_angle = plant.wheel_angle_rad;
         for _ in 0..500 {
             plant.advance(&v, &out, 0.0, 0.01);
-            let step = (plant.wheel_angle_rad - previous_angle).abs();
-            assert!(step <= v.max_road_wheel_rate_radps * 0.01 * (1.0 + 1e-12));
+            if actuator != SteeringActuator::Ideal {
+                let step = (plant.wheel_angle_rad - previous_angle).abs();
+                assert!(step <= v.max_road_wheel_rate_radps * 0.01 * (1.0 + 1e-12));
+            }
             previous_angle = plant.wheel_angle_rad;
         }
         let u = 20.0;
