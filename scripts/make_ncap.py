@@ -96,7 +96,7 @@ because we could not re-check them here: look them up in the PDFs.
 - **Warning (FCW) tests** score the warning to a driver who then reacts;
   the simulated driver does not react to warnings, so they are not run.
 
-## How a file becomes a closed-loop scenario
+## Supported subset: how a file becomes a closed-loop scenario
 
 `aes.openscenario` reads the files with lxml and refuses anything outside the
 subset below with the file, line and element (`CBNA.xosc:161: <RoutePosition>:
@@ -218,6 +218,37 @@ def protocol_section(doc: dict[str, Any], img_rel: str) -> str:
     return "\n".join(lines)
 
 
+#: Tolerance on the lane lines of the in-lane steering run, m (ours; check
+#: the protocol's value).
+IN_LANE_TOLERANCE_M = 0.3
+
+
+def in_lane_section(tol_m: float, progress: bool) -> str:
+    plan = ncap.plan("2026", sorted(ncap.STEERING_SCENARIOS["2026"]))
+
+    def show(i: int, n: int, label: str) -> None:
+        if progress:
+            print(f"\rin-lane: {i}/{n} {label[:60]:<60}", end="\n" if i >= n else "", file=sys.stderr, flush=True)
+
+    results = [r.to_dict() for r in ncap.run(plan, progress=show, in_lane_tolerance_m=tol_m)]
+    lines = [
+        f"## The steering tests within the lane (`aes ncap --in-lane {tol_m:g}`)\n",
+        f"The same 2026 steering tests with the drivable space limited to the ego's 3.5 m lane plus {tol_m:g} m "
+        "beyond each lane line (our stand-in for the protocol's in-lane expectation; the tolerance is ours, "
+        "not quoted from the protocol).\n",
+        "| scenario | points | AES avoided | AES largest lane departure, m | AEB-only avoided |",
+        "|---|---|---|---|---|",
+    ]
+    for sid, res in by_scenario(results).items():
+        dep = max((r["aes"]["lane_departure_m"] or 0.0) for r in res)
+        lines.append(
+            f"| {sid} | {len(res)} | {sum(r['aes']['verdict'] == 'pass' for r in res)} | {dep:.2f} | "
+            f"{sum(r['aeb_only']['verdict'] == 'pass' for r in res)} |"
+        )
+    lines.append("")
+    return "\n".join(lines)
+
+
 GAPS = """## Honest gaps
 
 - **The AES does not yet brake as a fallback.** Where it does not steer it
@@ -225,10 +256,14 @@ GAPS = """## Honest gaps
   test speed while the AEB-only car stops. The safety function that makes
   the AES system brake is being built in parallel; re-run
   `scripts/make_ncap.py` when it lands.
-- **In-lane evasion is not enforced.** The protocol's emergency-steering
-  assessment expects the evasion to stay near the car's own lane; here the
-  AES may use the whole 30 m band of the open test surface, and the report
-  gives its largest lateral displacement instead of a lane verdict.
+- **In-lane evasion is not enforced by default.** The protocol's
+  emergency-steering assessment expects the evasion to stay near the car's
+  own lane; by default the AES may use the whole 30 m band of the open test
+  surface (the report gives its largest lateral displacement).
+  `aes ncap --in-lane TOL_M` limits the steering tests to the lane; the
+  tolerance we use (0.3 m) is ours, not checked against the protocol, and
+  the AES's path set (lane-change-sized offsets) finds no in-lane evasion
+  (table above).
 - **Junction and turning scenarios** (CBNA, CBNAO, CBFA on the X-intersection,
   CCFtap / CMFtap, CCCscp / CMCscp, CPTA) and the head-on and reversing ones
   (CCFhos, CCFhol, CPRA) are refused: the simulator's road is a single
@@ -266,6 +301,8 @@ def main() -> int:
         "The AES does not yet brake as a fallback (the safety function is being built in parallel): "
         "where it does not steer it does not intervene. The AEB-only column is the braking reference."
     )
+    if "2026" in protocols:
+        sections.append(in_lane_section(IN_LANE_TOLERANCE_M, progress=not args.quiet))
     text = TEMPLATE_HEAD.format(commit=_git_commit(), state_note=state) + "\n".join(sections) + "\n" + GAPS
     (out / "ncap.md").write_text(text, encoding="utf-8")
     print(f"wrote {out / 'ncap.md'}", file=sys.stderr)

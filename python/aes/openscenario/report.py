@@ -27,9 +27,30 @@ def grid_axes(results: list[dict[str, Any]]) -> tuple[list[str], list[str], list
     """(column values: test speeds, row labels, the row keys) of one scenario."""
     vary = _varying(results)
     col_key = "Ego_speed_kph"
-    row_keys = [k for k in vary if k != col_key]
+    # Rows: the parameters that vary at a fixed test speed (one paired with
+    # the speed, as CCRm's target speed, is not a grid axis; the point's
+    # parameters carry it).
+    row_keys = []
+    for k in vary:
+        if k == col_key:
+            continue
+        per_speed: dict[Any, set[Any]] = {}
+        for r in results:
+            per_speed.setdefault(r["parameters"].get(col_key), set()).add(r["parameters"].get(k))
+        if any(len(v) > 1 for v in per_speed.values()):
+            row_keys.append(k)
+    row_keys = [k for k in row_keys if k != "RoadNetwork"]  # paired with the lighting
     cols = sorted({r["parameters"].get(col_key, "?") for r in results}, key=_num)
-    rows = sorted({_row_label(r, row_keys) for r in results})
+
+    def key(r: dict[str, Any]) -> tuple[Any, ...]:
+        return tuple((_num(str(r["parameters"].get(k))), str(r["parameters"].get(k))) for k in row_keys)
+
+    ordered = sorted(results, key=key)
+    rows: list[str] = []
+    for r in ordered:
+        label = _row_label(r, row_keys)
+        if label not in rows:
+            rows.append(label)
     return cols, rows, row_keys
 
 
@@ -121,9 +142,10 @@ def save_grids_png(path: str, results: list[dict[str, Any]], title: str = "") ->
             ax.set_yticklabels(rows, fontsize=6)
             ax.set_title(f"{sid}: {name}", fontsize=9)
             ax.set_xlabel("test speed, km/h", fontsize=7)
-    fig.suptitle(title + "  (green: avoided, orange: speed reduced >= 5 km/h, red: fail; cells: impact speed km/h)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.suptitle(title + "  (green: avoided, orange: speed reduced >= 5 km/h, red: fail; cells: impact speed km/h)",
+                 fontsize=9, y=0.998)
+    fig.tight_layout(rect=(0, 0, 1, 0.985))
+    fig.savefig(path, dpi=72)
     plt.close(fig)
 
 
