@@ -27,7 +27,7 @@ pedestrian; ours are the box centres and the ego's centre of gravity):
   the entity of a ``CollisionCondition``; the rest are static obstacles
   (the obstruction vehicles). Their boxes come from the catalogs. Kinds:
   pedestrian -> ``pedestrian``, bicycle -> ``cyclist``, car, van, truck,
-  motorbike -> ``car``.
+  motorbike -> ``vehicle``.
 * **Positions**: ``LanePosition``, ``RelativeLanePosition`` (``dLane``, ``ds``,
   ``offset``), ``WorldPosition`` on a straight road, ``TrajectoryPosition`` on
   a polyline.
