@@ -22,7 +22,7 @@ use aes_core::path::Path;
 use aes_core::ranking::PathEvaluation;
 use aes_core::state_machine::AesState;
 use aes_core::target::{Target, TargetSet};
-use aes_core::trigger::time_to_collision_s;
+use aes_core::trigger::{time_to_collision_s, TtcInput};
 use aes_core::{Tuning, Vehicle};
 
 use crate::aes_adapter::{core_target, AesController};
@@ -114,11 +114,13 @@ impl Monitor {
         let ttc = time_to_collision_s(
             &self.vehicle,
             &self.tuning,
-            if e.speed_mps > 0.0 { e.speed_mps } else { 0.0 },
-            e.yaw_rate_radps,
-            psi,
-            input.road.curvature_per_m,
-            0.0,
+            &TtcInput {
+                speed_mps: if e.speed_mps > 0.0 { e.speed_mps } else { 0.0 },
+                yaw_rate_radps: e.yaw_rate_radps,
+                heading_rad: psi,
+                road_curvature_per_m: input.road.curvature_per_m,
+                accel_x_mps2: 0.0,
+            },
             &self.targets,
         );
         (ttc, dropped)
