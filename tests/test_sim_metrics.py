@@ -64,3 +64,16 @@ def test_old_target_kind_words_read_as_the_canonical_ones() -> None:
     assert old.targets[0]["kind"] == "static"
     with pytest.raises(aes.InputError, match="targets\\[0\\].kind"):
         aes.Scenario.from_toml_str(text.replace('kind = "static"', 'kind = "rock"'))
+
+
+def test_the_aes_never_off_without_a_word() -> None:
+    # The catalog runs have the AES running every cycle; the keys exist for
+    # a run where it cannot (summary and metrics: first reason, time, count).
+    m = aes.simulate("vru-crossing").metrics()
+    assert m["aes_unavailable_reason"] is None
+    assert m["aes_unavailable_first_s"] is None
+    assert m["aes_unavailable_cycles"] == 0
+    # A friction the AES would refuse every cycle is refused by the file.
+    text = aes.load_scenario("vru-crossing").toml
+    with pytest.raises(aes.InputError, match="road.friction_coefficient"):
+        aes.Scenario.from_toml_str(text.replace("friction_coefficient = 1.2", "friction_coefficient = 1.6"))
