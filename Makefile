@@ -2,10 +2,16 @@
 # and doc tests) and the Python suite against a freshly built wheel.
 PYTHON ?= python3
 
-.PHONY: test install probe
-test: install
+.PHONY: test install probe stubs
+test: install stubs
 	cargo test --workspace --exclude aes-py
 	$(PYTHON) -m pytest -q
+
+# The checked-in python/aes/_core.pyi is the generated one (regenerate with
+# `cargo run -p aes-py --bin stub_gen`), and it matches the installed module.
+stubs: install
+	cargo run -q -p aes-py --bin stub_gen -- --check
+	$(PYTHON) -m mypy.stubtest aes._core --allowlist .mypy-stubtest-allowlist
 
 install:
 	$(PYTHON) -m pip install --quiet '.[test]'

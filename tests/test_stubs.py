@@ -1,10 +1,16 @@
-"""The hand-written stubs `aes/_core.pyi` match the compiled module
-(`mypy.stubtest`), and the package re-exports every public name."""
+"""The stubs `aes/_core.pyi` match the compiled module (`mypy.stubtest`), carry
+the runtime's own doc text, and the package re-exports every public name.
+
+The stub is generated (`cargo run -p aes-py --bin stub_gen`, checked by
+`stub_gen --check` in `make test`) from the binding's declarations: the
+pyo3-stub-gen registrations and the field lists of `py_record!`."""
 
 from __future__ import annotations
 
+import inspect
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -58,23 +64,61 @@ def test_classes_live_in_aes_core():
     assert issubclass(aes.InputError, ValueError)
 
 
+_ALLOWLIST = Path(__file__).resolve().parent.parent / ".mypy-stubtest-allowlist"
+
+
 def test_stubs_match_the_runtime():
     pytest.importorskip("mypy.stubtest", reason="mypy is not installed")
-    result = subprocess.run(
-        [sys.executable, "-m", "mypy.stubtest", "aes._core"], capture_output=True, text=True, timeout=300
-    )
+    command = [sys.executable, "-m", "mypy.stubtest", "aes._core"]
+    if _ALLOWLIST.exists():
+        command += ["--allowlist", str(_ALLOWLIST)]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def _stub_tree():
+    import ast
+
+    stub = Path(aes._core.__file__).with_name("_core.pyi")
+    if not stub.exists():  # an installed wheel keeps the stub beside the package
+        stub = Path(aes.__file__).with_name("_core.pyi")
+    return ast.parse(stub.read_text())
+
+
+def test_stub_docstrings_are_the_runtime_docstrings():
+    """One source of doc text: every property and method documented in the
+    stub has exactly the runtime `__doc__` (both come from the Rust docs)."""
+    import ast
+
+    checked = 0
+    for node in _stub_tree().body:
+        if not isinstance(node, ast.ClassDef):
+            continue
+        cls = getattr(aes._core, node.name)
+        for item in node.body:
+            if not isinstance(item, ast.FunctionDef) or item.name.startswith("__"):
+                continue
+            stub_doc = ast.get_docstring(item)
+            runtime = inspect.getdoc(getattr(cls, item.name))
+            if stub_doc is None or item.name == "replace":  # replace's stub is generated per field
+                continue
+            assert stub_doc.strip() == (runtime or "").strip(), f"{node.name}.{item.name}"
+            checked += 1
+    assert checked > 100
+
+
+def test_record_keywords_are_documented_in_the_class_docstring():
+    for cls in (aes.Vehicle, aes.Tuning):
+        doc = cls.__doc__ or ""
+        for name in (cls.passenger_car() if cls is aes.Vehicle else cls.standard()).to_dict():
+            assert f"- ``{name}``:" in doc, (cls.__name__, name)
 
 
 def _stub_methods() -> dict[str, dict[str, object]]:
     """{class: {method: ast.FunctionDef}} of the stub file."""
     import ast
-    from pathlib import Path
 
-    stub = Path(aes._core.__file__).with_name("_core.pyi")
-    if not stub.exists():  # an installed wheel keeps the stub beside the package
-        stub = Path(aes.__file__).with_name("_core.pyi")
-    tree = ast.parse(stub.read_text())
+    tree = _stub_tree()
     classes: dict[str, dict[str, object]] = {}
     for node in tree.body:
         if isinstance(node, ast.ClassDef):
@@ -118,5 +162,5 @@ def test_stub_replace_keywords_are_the_constructor_keywords(cls):
 
 def test_every_step_output_property_is_in_the_stub():
     out_props = {n for n, v in vars(aes.StepOutput).items() if not n.startswith("_")}
-    stub_props = set(_stub_methods()["StepOutput"])
+    stub_props = {n for n in _stub_methods()["StepOutput"] if not n.startswith("_")}
     assert out_props == stub_props

@@ -9,184 +9,107 @@ use pyo3::prelude::*;
 
 use crate::convert;
 use crate::error::{core_error, input_error};
+use crate::record::py_record;
 
-/// The capability of one scenario of the paper's Table I.
-#[pyclass(name = "ScenarioCapability", module = "aes._core", frozen)]
-#[derive(Clone)]
-pub struct PyScenarioCapability {
-    inner: ScenarioCapability,
+py_record! {
+    /// The capability of one scenario of the paper's Table I.
+    #[pyclass(name = "ScenarioCapability", module = "aes._core", frozen)]
+    #[derive(Clone)]
+    pub struct PyScenarioCapability {
+        pub inner: ScenarioCapability,
+    }
+    name = "ScenarioCapability";
+    fields(s, py) {
+        /// The paper's scenario number, 1…6.
+        number: u8 = s.inner.scenario.number();
+        /// Longitudinal pre-braking before the evasion (scenarios 1–3).
+        pre_braking: bool = s.inner.scenario.pre_braking();
+        /// Lateral motion by steering (scenarios 1, 3, 4, 6).
+        steering: bool = s.inner.scenario.steering();
+        /// Lateral motion by differential braking (scenarios 2, 3, 5, 6).
+        differential_braking: bool = s.inner.scenario.differential_braking();
+        /// Pre-braking deceleration a_x,min, m/s² (≤ 0; 0 without pre-braking).
+        decel_mps2: f64 = s.inner.decel_mps2;
+        /// Speed after pre-braking (at t1), m/s; the input speed without.
+        speed_mps: f64 = s.inner.speed_mps;
+        /// ρ_max = min(ρ_steering + ρ_diff, ρ_fric, ρ_threshold), 1/m (≥ 0).
+        max_curvature_per_m: f64 = s.inner.max_curvature_per_m;
+    }
+    hidden {
+        /// ρ̇_max, 1/(m·s) (the tuning constant).
+        max_curvature_rate_per_m_s: f64 = s.inner.max_curvature_rate_per_m_s;
+        /// Steady-state steering curvature ρ_max,steering at `speed_mps`, 1/m (0
+        /// when the scenario does not steer).
+        curvature_steering_per_m: f64 = s.inner.curvature_steering_per_m;
+        /// Steady-state differential-braking curvature ρ_max,diff at `speed_mps`,
+        /// 1/m (0 without differential braking).
+        curvature_differential_per_m: f64 = s.inner.curvature_differential_per_m;
+        /// Friction limit ρ_max,fric = min(μ_f, μ_r)·g / v², 1/m.
+        curvature_friction_per_m: f64 = s.inner.curvature_friction_per_m;
+        /// Threshold limit ρ_max,threshold = a_y,threshold(v) / v², 1/m.
+        curvature_threshold_per_m: f64 = s.inner.curvature_threshold_per_m;
+    }
+    methods {}
 }
 
-#[pymethods]
-impl PyScenarioCapability {
-    /// The paper's scenario number, 1…6.
-    #[getter]
-    fn number(&self) -> u8 {
-        self.inner.scenario.number()
+py_record! {
+    /// Capabilities of all six scenarios.
+    #[pyclass(name = "Capabilities", module = "aes._core", frozen)]
+    pub struct PyCapabilities {
+        pub inner: Capabilities,
     }
-
-    /// Longitudinal pre-braking before the evasion (scenarios 1–3).
-    #[getter]
-    fn pre_braking(&self) -> bool {
-        self.inner.scenario.pre_braking()
+    name = "Capabilities";
+    fields(s, py) {
+        /// a_x,min, the largest deceleration, m/s² (≤ 0).
+        max_decel_mps2: f64 = s.inner.max_decel_mps2;
+        /// Front axle normal load at the measured a_x, N.
+        front_axle_load_n: f64 = s.inner.front_axle_load_n;
+        /// Rear axle normal load at the measured a_x, N.
+        rear_axle_load_n: f64 = s.inner.rear_axle_load_n;
     }
-
-    /// Lateral motion by steering (scenarios 1, 3, 4, 6).
-    #[getter]
-    fn steering(&self) -> bool {
-        self.inner.scenario.steering()
-    }
-
-    /// Lateral motion by differential braking (scenarios 2, 3, 5, 6).
-    #[getter]
-    fn differential_braking(&self) -> bool {
-        self.inner.scenario.differential_braking()
-    }
-
-    /// Pre-braking deceleration a_x,min, m/s² (≤ 0; 0 without pre-braking).
-    #[getter]
-    fn decel_mps2(&self) -> f64 {
-        self.inner.decel_mps2
-    }
-
-    /// Speed after pre-braking (at t1), m/s; the input speed without.
-    #[getter]
-    fn speed_mps(&self) -> f64 {
-        self.inner.speed_mps
-    }
-
-    /// ρ_max = min(ρ_steering + ρ_diff, ρ_fric, ρ_threshold), 1/m (≥ 0).
-    #[getter]
-    fn max_curvature_per_m(&self) -> f64 {
-        self.inner.max_curvature_per_m
-    }
-
-    /// ρ̇_max, 1/(m·s) (the tuning constant).
-    #[getter]
-    fn max_curvature_rate_per_m_s(&self) -> f64 {
-        self.inner.max_curvature_rate_per_m_s
-    }
-
-    /// Steady-state steering curvature ρ_max,steering at `speed_mps`, 1/m (0
-    /// when the scenario does not steer).
-    #[getter]
-    fn curvature_steering_per_m(&self) -> f64 {
-        self.inner.curvature_steering_per_m
-    }
-
-    /// Steady-state differential-braking curvature ρ_max,diff at `speed_mps`,
-    /// 1/m (0 without differential braking).
-    #[getter]
-    fn curvature_differential_per_m(&self) -> f64 {
-        self.inner.curvature_differential_per_m
-    }
-
-    /// Friction limit ρ_max,fric = min(μ_f, μ_r)·g / v², 1/m.
-    #[getter]
-    fn curvature_friction_per_m(&self) -> f64 {
-        self.inner.curvature_friction_per_m
-    }
-
-    /// Threshold limit ρ_max,threshold = a_y,threshold(v) / v², 1/m.
-    #[getter]
-    fn curvature_threshold_per_m(&self) -> f64 {
-        self.inner.curvature_threshold_per_m
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "ScenarioCapability(number={}, pre_braking={}, steering={}, differential_braking={}, \
-             decel_mps2={:?}, speed_mps={:?}, max_curvature_per_m={:?})",
-            self.number(),
-            py_bool(self.pre_braking()),
-            py_bool(self.steering()),
-            py_bool(self.differential_braking()),
-            self.inner.decel_mps2,
-            self.inner.speed_mps,
-            self.inner.max_curvature_per_m,
-        )
-    }
-}
-
-fn py_bool(b: bool) -> &'static str {
-    if b {
-        "True"
-    } else {
-        "False"
-    }
-}
-
-/// Capabilities of all six scenarios.
-#[pyclass(name = "Capabilities", module = "aes._core", frozen)]
-pub struct PyCapabilities {
-    inner: Capabilities,
-}
-
-#[pymethods]
-impl PyCapabilities {
-    /// The six scenarios in the paper's table order (numbers 1…6).
-    #[getter]
-    fn scenarios(&self) -> Vec<PyScenarioCapability> {
-        self.inner
+    hidden {
+        /// The six scenarios in the paper's table order (numbers 1…6).
+        scenarios: Vec<PyScenarioCapability> = s
+            .inner
             .scenarios
             .iter()
-            .map(|s| PyScenarioCapability { inner: *s })
-            .collect()
+            .map(|c| PyScenarioCapability { inner: *c })
+            .collect();
     }
+    methods {
+        /// The scenario with the paper's number (1…6).
+        fn scenario(
+            &self,
+            #[gen_stub(override_type(type_repr = "int", imports = ()))] number: &Bound<'_, PyAny>,
+        ) -> PyResult<PyScenarioCapability> {
+            let n = convert::integer("number", number, 1, 6)?;
+            let scenario = u8::try_from(n)
+                .ok()
+                .and_then(|n| Scenario::from_number(n).ok())
+                .ok_or_else(|| input_error("number", "must be an integer in [1, 6]", None))?;
+            Ok(PyScenarioCapability {
+                inner: *self.inner.get(scenario),
+            })
+        }
 
-    /// The scenario with the paper's number `number` (1…6).
-    fn scenario(&self, number: &Bound<'_, PyAny>) -> PyResult<PyScenarioCapability> {
-        let n = convert::integer("number", number, 1, 6)?;
-        let scenario = u8::try_from(n)
-            .ok()
-            .and_then(|n| Scenario::from_number(n).ok())
-            .ok_or_else(|| input_error("number", "must be an integer in [1, 6]", None))?;
-        Ok(PyScenarioCapability {
-            inner: *self.inner.get(scenario),
-        })
-    }
-
-    /// a_x,min, the largest deceleration, m/s² (≤ 0).
-    #[getter]
-    fn max_decel_mps2(&self) -> f64 {
-        self.inner.max_decel_mps2
-    }
-
-    /// Front axle normal load at the measured a_x, N.
-    #[getter]
-    fn front_axle_load_n(&self) -> f64 {
-        self.inner.front_axle_load_n
-    }
-
-    /// Rear axle normal load at the measured a_x, N.
-    #[getter]
-    fn rear_axle_load_n(&self) -> f64 {
-        self.inner.rear_axle_load_n
-    }
-
-    fn __len__(&self) -> usize {
-        self.inner.scenarios.len()
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "Capabilities(max_decel_mps2={:?}, front_axle_load_n={:?}, rear_axle_load_n={:?}, \
-             max_curvature_per_m=[{}])",
-            self.inner.max_decel_mps2,
-            self.inner.front_axle_load_n,
-            self.inner.rear_axle_load_n,
-            self.inner
-                .scenarios
-                .iter()
-                .map(|s| format!("{:?}", s.max_curvature_per_m))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
+        fn __len__(&self) -> usize {
+            self.inner.scenarios.len()
+        }
     }
 }
 
-/// The vehicle's braking and turning capabilities now, for the six scenarios
-/// of the paper's Table I.
+/// The vehicle's braking and turning capabilities now (paper §IV-A).
+///
+/// Args:
+///     speed_mps: longitudinal speed v_x,0, in [0, 100] m/s.
+///     accel_x_mps2: measured longitudinal acceleration (negative braking).
+///     mu_front, mu_rear: tyre-road friction coefficients, in [0, 2].
+///     brake_effectiveness_front, brake_effectiveness_rear: S_f, S_r in [0, 1].
+///
+/// Raises:
+///     InputError: an argument that is non-finite or out of range (named).
+///     TypeError: an argument of the wrong type (named).
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (
     vehicle,
@@ -201,8 +124,12 @@ impl PyCapabilities {
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn capabilities(
-    #[pyo3(from_py_with = convert::vehicle)] vehicle: Vehicle,
-    #[pyo3(from_py_with = convert::tuning)] tuning: Tuning,
+    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
+    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
+    vehicle: Vehicle,
+    #[pyo3(from_py_with = crate::tuning::tuning_arg)]
+    #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
+    tuning: Tuning,
     #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
     #[pyo3(from_py_with = convert::accel_x_mps2)] accel_x_mps2: f64,
     #[pyo3(from_py_with = convert::mu_front)] mu_front: f64,

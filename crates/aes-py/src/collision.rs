@@ -170,31 +170,43 @@ fn map_pairs<T: Send>(
     if out.len() == n {
         Ok(out)
     } else {
-        Err(pyo3::exceptions::PyRuntimeError::new_err(
+        Err(crate::error::internal_error(
             "a worker thread of the batch failed",
         ))
     }
 }
 
-/// Whether each pair of rows of `boxes_a` and `boxes_b` intersects: the
-/// core's four-stage check (circumscribed circles, centred inscribed discs,
-/// then the exact separating-axis test; the same answer as the SAT alone)
-/// on closed boxes (touching counts; pairs
-/// closer than ≈1.5 nm also count, the no-false-negative tolerance of the
-/// core).
+/// Whether each pair of rows of two box arrays intersects: the core's
+/// four-stage check (circumscribed circles, centred inscribed discs, then the
+/// exact separating-axis test; always the SAT's answer) on closed boxes
+/// (touching counts; so do pairs closer than ≈1.5 nm, the core's
+/// no-false-negative tolerance).
 ///
-/// Each array has shape (N, 5) with columns (cx, cy, heading, length,
-/// width): centre (m), heading of the length axis (rad) and full sizes (m).
-/// A single row is used against every row of the other array.
+/// Each array has shape (N, 5) with columns (cx, cy, heading, length, width):
+/// centre (m), heading of the length axis (rad), full sizes (m). A single row
+/// is used against every row of the other array.
 ///
-/// `threads`: worker threads for large batches (at least 8192 pairs per
-/// thread; default 1, the caller's thread); `None` uses the machine's
-/// available parallelism. The answers do not depend on it.
+/// Args:
+///     threads: worker threads for large batches (at least 8192 pairs per
+///         thread; default 1, the calling thread, which keeps the GIL);
+///         None uses the machine's available parallelism. The answers do
+///         not depend on it.
+///
+/// Raises:
+///     InputError: a shape other than (N, 5), row counts that differ (and
+///         neither is 1), a non-finite value, a negative size, or
+///         ``threads`` < 1; the message names the row and column (or the
+///         argument).
+///     TypeError: an argument that is not array-like.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (boxes_a, boxes_b, *, threads = Some(1)), text_signature = "(boxes_a, boxes_b, *, threads=1)")]
+#[gen_stub(override_return_type(type_repr = "numpy.typing.NDArray[numpy.bool_]", imports = ("numpy", "numpy.typing")))]
 pub fn obb_intersects<'py>(
     py: Python<'py>,
+    #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
     boxes_a: &Bound<'py, PyAny>,
+    #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
     boxes_b: &Bound<'py, PyAny>,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyArray1<bool>>> {
@@ -202,13 +214,16 @@ pub fn obb_intersects<'py>(
     Ok(PyArray1::from_vec(py, hits))
 }
 
-/// Euclidean distance between each pair of rows (0 when they intersect),
-/// m; same arguments as `obb_intersects`.
+/// Euclidean distance between each pair of rows, m (0 when they
+/// intersect); arguments as for :func:`obb_intersects`.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (boxes_a, boxes_b, *, threads = Some(1)), text_signature = "(boxes_a, boxes_b, *, threads=1)")]
 pub fn obb_distance<'py>(
     py: Python<'py>,
+    #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
     boxes_a: &Bound<'py, PyAny>,
+    #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
     boxes_b: &Bound<'py, PyAny>,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {

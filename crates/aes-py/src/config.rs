@@ -1,17 +1,16 @@
 //! Shared machinery of the configuration classes (`Vehicle`, `Tuning`):
-//! keyword-argument handling, TOML files, hashing and `repr` of floats.
+//! keyword-argument handling, TOML files and `repr` of floats (the errors
+//! they raise are built in [`crate::error`]).
 
 use std::fs;
-use std::io;
 use std::path::{Path, PathBuf};
 
-use pyo3::exceptions::{PyOSError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
-use crate::error::{input_error, toml_error, type_error};
+use crate::error::{input_error, io_error, toml_error, type_error};
 
 /// A file path argument: `str` or `os.PathLike`.
 ///
@@ -34,39 +33,6 @@ pub fn keyword_items<'py>(
         }
     }
     Ok(items)
-}
-
-/// `TypeError` for a keyword argument `class()` does not have.
-pub fn unexpected_keyword(class: &str, name: &str, valid: &[&str]) -> PyErr {
-    let hint = closest(name, valid)
-        .map(|c| format!(" (did you mean '{c}'?)"))
-        .unwrap_or_default();
-    PyTypeError::new_err(format!(
-        "{name}: unexpected keyword argument of {class}(){hint}"
-    ))
-}
-
-/// `TypeError` for a required keyword argument that was not given.
-pub fn missing_keyword(class: &str, name: &str) -> PyErr {
-    PyTypeError::new_err(format!(
-        "{name}: missing required keyword argument of {class}()"
-    ))
-}
-
-/// The valid name sharing the longest prefix with `name` (at least 4
-/// characters), for "did you mean" hints.
-fn closest<'v>(name: &str, valid: &[&'v str]) -> Option<&'v str> {
-    let common = |v: &str| {
-        v.chars()
-            .zip(name.chars())
-            .take_while(|(a, b)| a == b)
-            .count()
-    };
-    valid
-        .iter()
-        .copied()
-        .max_by_key(|v| common(v))
-        .filter(|v| common(v) >= 4)
 }
 
 /// Reads and deserialises a TOML file; every error names the file.
@@ -92,31 +58,6 @@ pub fn save_toml<T: Serialize>(path: &Path, header: &str, value: &T) -> PyResult
     fs::write(path, text).map_err(|e| io_error(path, &e))
 }
 
-/// An `OSError` built as `OSError(errno, strerror, filename)`, which Python
-/// turns into the errno's subclass (`FileNotFoundError`, `IsADirectoryError`,
-/// `PermissionError`, ...).
-fn io_error(path: &Path, err: &io::Error) -> PyErr {
-    let filename = path.display().to_string();
-    match err.raw_os_error() {
-        Some(errno) => {
-            // Rust appends " (os error N)" to the C library's message.
-            let text = err.to_string();
-            let strerror = text.split(" (os error").next().unwrap_or(&text).to_owned();
-            PyOSError::new_err((errno, strerror, filename))
-        }
-        None if err.kind() == io::ErrorKind::InvalidData => {
-            input_error("toml", "the file is not valid UTF-8", Some(path))
-        }
-        None => PyOSError::new_err(format!("{filename}: {err}")),
-    }
-}
-
-/// Bits of `x` for hashing, with `-0.0` and `0.0` (which compare equal)
-/// mapped to the same value.
-pub fn hash_bits(x: f64) -> u64 {
-    (x + 0.0).to_bits()
-}
-
 /// `repr` of a float as Python writes it (`1800.0`, `1e-05`, `inf`).
 pub fn float_repr(x: f64) -> String {
     Python::attach(|py| {
@@ -124,20 +65,4 @@ pub fn float_repr(x: f64) -> String {
             .repr()
             .map_or_else(|_| format!("{x:?}"), |r| r.to_string())
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn closest_name_needs_a_real_prefix() {
-        let valid = ["mass_kg", "max_road_wheel_angle_rad", "length_m"];
-        assert_eq!(closest("mass", &valid), Some("mass_kg"));
-        assert_eq!(
-            closest("max_road_wheel_rate", &valid),
-            Some("max_road_wheel_angle_rad")
-        );
-        assert_eq!(closest("foo", &valid), None);
-    }
 }

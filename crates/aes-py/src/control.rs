@@ -53,20 +53,38 @@ fn poles_arg(obj: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
     convert::real_pair("poles", obj)
 }
 
-/// State-feedback gain K, a float64 array of shape (2, 4) (rows [δ; M_z],
-/// columns [y_e, ẏ_e, ψ_e, ψ̇_e]) for u = K·e + u_ff at `speed_mps`: the
-/// closed-loop error model A + B·K has the poles `poles` = (σ1, σ2) plus
-/// the two poles of the vehicle's single-track model. `mode`: "steering"
-/// (M_z row zero), "braking" (δ row zero) or "combined" (one virtual input
-/// shared by `combined_brake_share` ∈ [0, 1], both rows proportional).
+/// State-feedback gain K (paper §IV-G), a float64 array of shape (2, 4).
+///
+/// Rows [δ (road-wheel angle, rad); M_z (yaw moment, N·m)], columns the
+/// tracking errors e = [y_e, ẏ_e, ψ_e, ψ̇_e] (path minus vehicle), for
+/// u = K·e + u_ff: the closed-loop error model A + B·K has the poles
+/// ``poles`` = (σ1, σ2) (1/s, real, < 0) plus the two poles of the
+/// single-track model at ``speed_mps``.
+///
+/// Args:
+///     mode: "steering" (M_z row zero), "braking" (δ row zero) or
+///         "combined" (one virtual input: δ-row share 1 − s, M_z-row share
+///         s·a·C_f with s = ``combined_brake_share`` ∈ [0, 1]).
+///
+/// Raises:
+///     InputError: ``speed_mps`` not > 0, a pole not finite and < 0
+///         (``poles``), ``combined_brake_share`` outside [0, 1], an unknown
+///         ``mode``.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (vehicle, *, speed_mps, poles, mode, combined_brake_share = 0.5))]
 pub fn lateral_gains<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = convert::vehicle)] vehicle: Vehicle,
+    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
+    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
+    vehicle: Vehicle,
     #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
-    #[pyo3(from_py_with = poles_arg)] poles: [f64; 2],
-    #[pyo3(from_py_with = mode_arg)] mode: ControlMode,
+    #[pyo3(from_py_with = poles_arg)]
+    #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
+    poles: [f64; 2],
+    #[pyo3(from_py_with = mode_arg)]
+    #[gen_stub(override_type(type_repr = "typing.Literal['steering', 'braking', 'combined']", imports = ("typing",)))]
+    mode: ControlMode,
     #[pyo3(from_py_with = convert::combined_brake_share)] combined_brake_share: f64,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let k = core_lateral_gains(&vehicle, speed_mps, poles, mode, combined_brake_share)
@@ -78,17 +96,26 @@ pub fn lateral_gains<'py>(
 }
 
 /// Steady-state feed-forward (δ_ff [rad], M_ff [N·m]) on a circle of
-/// curvature `curvature_per_m` (1/m, positive to the left) at `speed_mps`:
-/// "steering" and "combined" give δ_ff = (l + K_us·u²)·κ, M_ff = 0;
-/// "braking" passes the driver's `steering_angle_rad` through as δ and
-/// gives M_ff = l·C_f·C_r/(C_f + C_r)·((l + K_us·u²)·κ − δ).
+/// curvature ``curvature_per_m`` (1/m, positive left) at ``speed_mps``.
+///
+/// "steering" and "combined": δ_ff = (l + K_us·u²)·κ, M_ff = 0. "braking":
+/// δ_ff is the driver's ``steering_angle_rad``, and M_ff = l·C_f·C_r/(C_f +
+/// C_r)·((l + K_us·u²)·κ − δ) so that the steady yaw rate is u·κ.
+///
+/// Raises:
+///     InputError: ``speed_mps`` < 0 or a non-finite argument.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (vehicle, *, speed_mps, curvature_per_m, mode, steering_angle_rad = 0.0))]
 pub fn feedforward(
-    #[pyo3(from_py_with = convert::vehicle)] vehicle: Vehicle,
+    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
+    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
+    vehicle: Vehicle,
     #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
     #[pyo3(from_py_with = convert::curvature_per_m)] curvature_per_m: f64,
-    #[pyo3(from_py_with = mode_arg)] mode: ControlMode,
+    #[pyo3(from_py_with = mode_arg)]
+    #[gen_stub(override_type(type_repr = "typing.Literal['steering', 'braking', 'combined']", imports = ("typing",)))]
+    mode: ControlMode,
     #[pyo3(from_py_with = convert::steering_angle_rad)] steering_angle_rad: f64,
 ) -> PyResult<(f64, f64)> {
     check_finite("steering_angle_rad", steering_angle_rad).map_err(core_error)?;
@@ -111,15 +138,21 @@ fn check_brake_inputs(mu: f64, accel_x_mps2: f64, accel_y_mps2: f64) -> PyResult
     Ok(())
 }
 
-/// Largest brake force per wheel [fl, fr, rl, rr], N: μ·F_z with
-/// quasi-static load transfer from `accel_x_mps2` (negative braking) and
-/// `accel_y_mps2` (positive to the left), capped by the vehicle's
-/// `max_brake_force_per_wheel_n`.
+/// Largest brake force per wheel [fl, fr, rl, rr], N, float64 (4,): μ·F_z
+/// with quasi-static load transfer (``accel_x_mps2`` negative braking,
+/// ``accel_y_mps2`` positive left), capped by
+/// ``vehicle.max_brake_force_per_wheel_n``.
+///
+/// Raises:
+///     InputError: ``mu`` < 0 or a non-finite argument.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (vehicle, *, mu = 1.0, accel_x_mps2 = 0.0, accel_y_mps2 = 0.0))]
 pub fn wheel_force_limits<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = convert::vehicle)] vehicle: Vehicle,
+    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
+    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
+    vehicle: Vehicle,
     #[pyo3(from_py_with = convert::mu)] mu: f64,
     #[pyo3(from_py_with = convert::accel_x_mps2)] accel_x_mps2: f64,
     #[pyo3(from_py_with = convert::accel_y_mps2)] accel_y_mps2: f64,
@@ -129,19 +162,27 @@ pub fn wheel_force_limits<'py>(
     Ok(PyArray1::from_slice(py, &limits))
 }
 
-/// Brake-force magnitudes [fl, fr, rl, rr] ≥ 0, N, that realise the yaw
-/// moment `yaw_moment_nm` (N·m, positive to the left: the left wheels
-/// brake) with M_z = (t_w/2)·(F_fl − F_fr + F_rl − F_rr): one side carries
-/// 2·|M_z|/t_w, split front/rear by `tuning.brake_split_front`, within
-/// `wheel_force_limits(vehicle, mu=..., ...)`; the excess of a saturated
-/// wheel moves to the other wheel of the same side, and only when both are
-/// at their limits is the moment short.
+/// Brake-force magnitudes [fl, fr, rl, rr] ≥ 0, N, float64 (4,), for the
+/// yaw moment ``yaw_moment_nm`` (N·m, positive left: the left wheels brake).
+///
+/// M_z = (t_w/2)·(F_fl − F_fr + F_rl − F_rr): one side carries 2·|M_z|/t_w,
+/// split by ``tuning.brake_split_front``, within :func:`wheel_force_limits`;
+/// a saturated wheel's excess moves to the other wheel of that side, and
+/// only with both at their limits is the moment short.
+///
+/// Raises:
+///     InputError: ``mu`` < 0 or a non-finite argument.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (vehicle, tuning, yaw_moment_nm, *, mu = 1.0, accel_x_mps2 = 0.0, accel_y_mps2 = 0.0))]
 pub fn allocate_brakes<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = convert::vehicle)] vehicle: Vehicle,
-    #[pyo3(from_py_with = convert::tuning)] tuning: Tuning,
+    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
+    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
+    vehicle: Vehicle,
+    #[pyo3(from_py_with = crate::tuning::tuning_arg)]
+    #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
+    tuning: Tuning,
     #[pyo3(from_py_with = convert::yaw_moment_nm)] yaw_moment_nm: f64,
     #[pyo3(from_py_with = convert::mu)] mu: f64,
     #[pyo3(from_py_with = convert::accel_x_mps2)] accel_x_mps2: f64,

@@ -5,16 +5,17 @@
 //! `str(exc)` (and the CLI's one-line error) always says which input was
 //! wrong. The `named_*` macros generate one extractor per argument name for
 //! use with `#[pyo3(from_py_with = ...)]`.
+//!
+//! This module depends on [`crate::error`] only: the extractors of the
+//! binding's own classes live beside them (`vehicle::vehicle_arg`,
+//! `tuning::tuning_arg`, `drivable::drivable_arg`), so no module imports a
+//! module that imports it back.
 
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat, PyInt};
 
-use aes_core::{Tuning, Vehicle};
-
 use crate::error::{input_error, type_error};
-use crate::tuning::PyTuning;
-use crate::vehicle::PyVehicle;
 
 /// A real number: `float`, `int` (not `bool`), or anything with
 /// `__float__`/`__index__` such as NumPy scalars. Finiteness and range are
@@ -126,26 +127,6 @@ named_reals!(
     lateral_velocity_mps,
     driver_steering_angle_rad,
 );
-
-/// The `vehicle` argument: an `aes.Vehicle` (already validated).
-///
-/// # Errors
-/// `TypeError` naming `vehicle` for anything else.
-pub fn vehicle(obj: &Bound<'_, PyAny>) -> PyResult<Vehicle> {
-    obj.cast::<PyVehicle>()
-        .map(|v| v.get().inner)
-        .map_err(|_| type_error("vehicle", "an aes.Vehicle", obj))
-}
-
-/// The `tuning` argument: an `aes.Tuning` (already validated).
-///
-/// # Errors
-/// `TypeError` naming `tuning` for anything else.
-pub fn tuning(obj: &Bound<'_, PyAny>) -> PyResult<Tuning> {
-    obj.cast::<PyTuning>()
-        .map(|t| t.get().inner.clone())
-        .map_err(|_| type_error("tuning", "an aes.Tuning", obj))
-}
 
 /// The items of an iterable argument (list, tuple, generator, ...; not a
 /// `str`, `bytes` or mapping), at most `max` of them: one more is an

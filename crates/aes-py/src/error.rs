@@ -9,16 +9,21 @@
 //! - A Python value of the wrong type → `TypeError` naming the argument:
 //!   `"speed_mps: expected a real number (int or float), got str"`.
 //!
+//! - A keyword argument a class does not have, or a missing required one →
+//!   `TypeError` naming it (with a "did you mean" hint).
+//! - A file that cannot be read or written → `OSError` (its errno subclass).
+//!
 //! `InputError` instances carry `field` (str) and `path` (str or None)
 //! attributes so that callers can react to the exact input that was wrong.
 
+use std::io;
 use std::path::Path;
 
 use aes_core::AesError;
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
-pyo3::create_exception!(
+pyo3_stub_gen::create_exception!(
     aes._core,
     InputError,
     PyValueError,
@@ -162,9 +167,78 @@ fn key_before(source: &str, offset: usize) -> Option<String> {
     }
 }
 
+/// A `RuntimeError` for a failure inside the binding itself (not the
+/// caller's input), e.g. a worker thread of a batch that did not finish.
+pub fn internal_error(message: &str) -> PyErr {
+    pyo3::exceptions::PyRuntimeError::new_err(message.to_owned())
+}
+
+/// `TypeError` for a keyword argument `class()` does not have.
+pub fn unexpected_keyword(class: &str, name: &str, valid: &[&str]) -> PyErr {
+    let hint = closest(name, valid)
+        .map(|c| format!(" (did you mean '{c}'?)"))
+        .unwrap_or_default();
+    PyTypeError::new_err(format!(
+        "{name}: unexpected keyword argument of {class}(){hint}"
+    ))
+}
+
+/// `TypeError` for a required keyword argument that was not given.
+pub fn missing_keyword(class: &str, name: &str) -> PyErr {
+    PyTypeError::new_err(format!(
+        "{name}: missing required keyword argument of {class}()"
+    ))
+}
+
+/// The valid name sharing the longest prefix with `name` (at least 4
+/// characters), for "did you mean" hints.
+fn closest<'v>(name: &str, valid: &[&'v str]) -> Option<&'v str> {
+    let common = |v: &str| {
+        v.chars()
+            .zip(name.chars())
+            .take_while(|(a, b)| a == b)
+            .count()
+    };
+    valid
+        .iter()
+        .copied()
+        .max_by_key(|v| common(v))
+        .filter(|v| common(v) >= 4)
+}
+
+/// An `OSError` built as `OSError(errno, strerror, filename)`, which Python
+/// turns into the errno's subclass (`FileNotFoundError`, `IsADirectoryError`,
+/// `PermissionError`, ...).
+pub fn io_error(path: &Path, err: &io::Error) -> PyErr {
+    let filename = path.display().to_string();
+    match err.raw_os_error() {
+        Some(errno) => {
+            // Rust appends " (os error N)" to the C library's message.
+            let text = err.to_string();
+            let strerror = text.split(" (os error").next().unwrap_or(&text).to_owned();
+            PyOSError::new_err((errno, strerror, filename))
+        }
+        None if err.kind() == io::ErrorKind::InvalidData => {
+            input_error("toml", "the file is not valid UTF-8", Some(path))
+        }
+        None => PyOSError::new_err(format!("{filename}: {err}")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn closest_name_needs_a_real_prefix() {
+        let valid = ["mass_kg", "max_road_wheel_angle_rad", "length_m"];
+        assert_eq!(closest("mass", &valid), Some("mass_kg"));
+        assert_eq!(
+            closest("max_road_wheel_rate", &valid),
+            Some("max_road_wheel_angle_rad")
+        );
+        assert_eq!(closest("foo", &valid), None);
+    }
 
     #[test]
     fn key_is_read_back_from_the_line() {

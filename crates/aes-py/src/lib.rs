@@ -31,12 +31,26 @@ mod error;
 mod path;
 mod planner;
 mod ranking;
+mod record;
 mod sim;
 mod step;
 mod target;
 mod trigger;
 mod tuning;
 mod vehicle;
+
+pyo3_stub_gen::module_variable!("aes._core", "__version__", &str);
+pyo3_stub_gen::export_verbatim!("aes._core", "__version__");
+
+/// The stub information of `aes._core`, gathered from the `gen_stub`
+/// registrations of every binding file (used by `src/bin/stub_gen.rs`).
+///
+/// # Errors
+/// When `pyproject.toml` cannot be read.
+pub fn stub_info() -> pyo3_stub_gen::Result<pyo3_stub_gen::StubInfo> {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    pyo3_stub_gen::StubInfo::from_pyproject_toml(root.join("pyproject.toml"))
+}
 
 /// The compiled core of the `aes` Python package.
 #[pymodule]

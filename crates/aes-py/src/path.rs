@@ -14,6 +14,7 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
+use crate::config::float_repr;
 use crate::convert;
 use crate::error::{core_error, input_error, type_error};
 
@@ -47,7 +48,8 @@ pub(crate) fn freeze<'py, T>(array: Bound<'py, T>) -> PyResult<Bound<'py, T>> {
 }
 
 /// One evasive (or reference) path: ten breakpoints t0…t9 of curvature and
-/// speed, sampled exactly (paper §IV-B), in the road-aligned frame at t0.
+/// speed (paper §IV-B), sampled exactly, in the road-aligned frame at t0.
+#[pyo3_stub_gen::derive::gen_stub_pyclass]
 #[pyclass(name = "Path", module = "aes._core", frozen)]
 #[derive(Clone)]
 pub struct PyPath {
@@ -55,16 +57,26 @@ pub struct PyPath {
     pub inner: Path,
 }
 
+#[pyo3_stub_gen::derive::gen_stub_pymethods]
 #[pymethods]
 impl PyPath {
-    /// A path from its ten breakpoints: an array-like of shape (10, 3) with
-    /// rows (t_s, curvature_per_m, speed_mps), t0 = 0, times non-decreasing,
-    /// t9 > 0, speeds ≥ 0. It starts at the origin of the road-aligned frame
-    /// with `heading_rad` relative to the road.
+    /// A path from a (10, 3) array-like of (t_s, curvature_per_m, speed_mps)
+    /// rows: t0 = 0, times non-decreasing, t9 > 0, speeds ≥ 0; and, so that
+    /// every sample is finite: t9 ≤ 1000 s, speeds ≤ 1000 m/s, |curvature| ≤
+    /// 1000 1/m, |heading_rad| ≤ 100, |road_curvature_per_m| ≤ 1, every
+    /// segment 0 s (a jump) or at least 1 µs long.
+    ///
+    /// Raises:
+    ///     InputError: naming ``breakpoints.time_s``,
+    ///         ``breakpoints.curvature_per_m``, ``breakpoints.speed_mps``,
+    ///         ``heading_rad`` or ``road_curvature_per_m``.
     #[staticmethod]
     #[pyo3(signature = (*, side, breakpoints, heading_rad = 0.0, road_curvature_per_m = 0.0))]
     fn from_breakpoints(
-        #[pyo3(from_py_with = side_arg)] side: Side,
+        #[pyo3(from_py_with = side_arg)]
+        #[gen_stub(override_type(type_repr = "typing.Literal['left', 'right']", imports = ("typing",)))]
+        side: Side,
+        #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
         breakpoints: &Bound<'_, PyAny>,
         #[pyo3(from_py_with = convert::heading_rad)] heading_rad: f64,
         #[pyo3(from_py_with = convert::road_curvature_per_m)] road_curvature_per_m: f64,
@@ -75,9 +87,7 @@ impl PyPath {
         Ok(Self { inner })
     }
 
-    /// The "no intervention" path: constant speed and curvature for
-    /// `duration_s`, starting at the origin with `heading_rad` relative to
-    /// the road.
+    /// The "no intervention" path: constant speed and curvature.
     #[staticmethod]
     #[pyo3(signature = (
         *,
@@ -158,9 +168,11 @@ impl PyPath {
         self.inner.max_lateral_offset_m()
     }
 
-    /// Samples t0, t0 + dt_s, …, and exactly t9 (a grid point within 1 ns of
-    /// t9 is replaced by t9). `dt_s` must be > 0 and give at most
-    /// `MAX_SAMPLES` samples.
+    /// Samples t0, t0 + dt_s, …, and exactly t9.
+    ///
+    /// Raises:
+    ///     InputError: ``dt_s`` not finite and > 0, or so small that the path
+    ///         would need more than ``Path.MAX_SAMPLES`` samples.
     #[pyo3(signature = (dt_s))]
     fn sample(
         &self,
@@ -188,9 +200,7 @@ impl PyPath {
         PyPathSamples::new(py, &self.inner, &buffer, dt_s)
     }
 
-    /// The path state at one time `time_s` (clamped to ≥ 0; after t9 the
-    /// path continues with the t9 curvature and speed), as a `PathSamples`
-    /// of length 1.
+    /// The path state at one time (clamped to ≥ 0), as samples of length 1.
     #[pyo3(signature = (time_s))]
     fn sample_at(
         &self,
@@ -206,11 +216,11 @@ impl PyPath {
 
     fn __repr__(&self) -> String {
         format!(
-            "Path(side='{}', t8_s={:?}, duration_s={:?}, max_lateral_offset_m={:?})",
+            "Path(side='{}', t8_s={}, duration_s={}, max_lateral_offset_m={})",
             self.side(),
-            self.inner.t8_s(),
-            self.inner.duration_s(),
-            self.inner.max_lateral_offset_m()
+            float_repr(self.inner.t8_s()),
+            float_repr(self.inner.duration_s()),
+            float_repr(self.inner.max_lateral_offset_m())
         )
     }
 
@@ -258,7 +268,8 @@ fn breakpoint_rows(obj: &Bound<'_, PyAny>) -> PyResult<[Breakpoint; BREAKPOINTS]
 }
 
 /// Samples of a path: read-only float64 arrays of equal length, in the
-/// road-aligned frame at t0 of the path (x along the road tangent, y left).
+/// road-aligned frame at t0 (x along the road tangent, y left).
+#[pyo3_stub_gen::derive::gen_stub_pyclass]
 #[pyclass(name = "PathSamples", module = "aes._core", frozen)]
 pub struct PyPathSamples {
     t: Py<PyArray1<f64>>,
@@ -311,6 +322,7 @@ impl PyPathSamples {
     }
 }
 
+#[pyo3_stub_gen::derive::gen_stub_pymethods]
 #[pymethods]
 impl PyPathSamples {
     /// Time since t0, s.
@@ -379,6 +391,10 @@ impl PyPathSamples {
     }
 
     fn __repr__(&self) -> String {
-        format!("PathSamples(len={}, dt_s={:?})", self.len, self.dt_s)
+        format!(
+            "PathSamples(len={}, dt_s={})",
+            self.len,
+            float_repr(self.dt_s)
+        )
     }
 }

@@ -16,8 +16,30 @@ fn scenario_arg(obj: &Bound<'_, PyAny>) -> PyResult<u8> {
     u8::try_from(n).map_err(|_| input_error("scenario", "must be an integer in [1, 6]", None))
 }
 
-/// Plans the evasive path set: left paths (by increasing lateral reach),
-/// then right paths. Empty below `tuning.min_speed_mps`.
+/// Plans the evasive path set (paper §IV-B): left paths, then right paths.
+///
+/// Args:
+///     speed_mps: ego speed, m/s.
+///     left_limit_m, right_limit_m: drivable space as lateral (Frenet d)
+///         offsets of its edges from the ego, m; ``right_limit_m <
+///         left_limit_m``.
+///     yaw_rate_radps: ego yaw rate, rad/s (sets the start curvature).
+///     heading_rad: ego heading relative to the road, rad (replanning).
+///     road_curvature_per_m: constant road curvature κ, 1/m.
+///     scenario: capability scenario of the paper's Table I, 1…6.
+///     mu_front, mu_rear: friction coefficients for the capabilities.
+///     accel_x_mps2, brake_effectiveness_front, brake_effectiveness_rear:
+///         as for :func:`capabilities`.
+///
+/// Returns:
+///     The paths, possibly fewer than ``2 * tuning.paths_per_side``: none
+///     below ``tuning.min_speed_mps`` and none on a side without room.
+///
+/// Raises:
+///     InputError: an argument that is non-finite, out of range or
+///         inconsistent (named).
+///     TypeError: an argument of the wrong type (named).
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (
     vehicle,
@@ -38,15 +60,21 @@ fn scenario_arg(obj: &Bound<'_, PyAny>) -> PyResult<u8> {
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_paths(
-    #[pyo3(from_py_with = convert::vehicle)] vehicle: Vehicle,
-    #[pyo3(from_py_with = convert::tuning)] tuning: Tuning,
+    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
+    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
+    vehicle: Vehicle,
+    #[pyo3(from_py_with = crate::tuning::tuning_arg)]
+    #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
+    tuning: Tuning,
     #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
     #[pyo3(from_py_with = convert::left_limit_m)] left_limit_m: f64,
     #[pyo3(from_py_with = convert::right_limit_m)] right_limit_m: f64,
     #[pyo3(from_py_with = convert::yaw_rate_radps)] yaw_rate_radps: f64,
     #[pyo3(from_py_with = convert::heading_rad)] heading_rad: f64,
     #[pyo3(from_py_with = convert::road_curvature_per_m)] road_curvature_per_m: f64,
-    #[pyo3(from_py_with = scenario_arg)] scenario: u8,
+    #[pyo3(from_py_with = scenario_arg)]
+    #[gen_stub(override_type(type_repr = "int", imports = ()))]
+    scenario: u8,
     #[pyo3(from_py_with = convert::mu_front)] mu_front: f64,
     #[pyo3(from_py_with = convert::mu_rear)] mu_rear: f64,
     #[pyo3(from_py_with = convert::accel_x_mps2)] accel_x_mps2: f64,

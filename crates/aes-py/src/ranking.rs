@@ -11,12 +11,12 @@ use aes_core::selection::select_path as core_select_path;
 use aes_core::target::TargetSet;
 use aes_core::{Tuning, Vehicle};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
-use crate::convert::{self, bounded_items};
+use crate::convert::bounded_items;
 use crate::drivable::drivable_arg;
 use crate::error::type_error;
 use crate::path::PyPath;
+use crate::record::py_record;
 use crate::target::target_set;
 
 /// `"ok"` | `"drivable"` | `"collision"`.
@@ -28,152 +28,82 @@ pub fn reason_name(reason: RejectReason) -> &'static str {
     }
 }
 
-/// How many (sample, target) pairs each stage of the four-stage collision
-/// check decided. The check of a path stops at its first colliding pair.
-#[pyclass(name = "StageCounts", module = "aes._core", frozen, eq)]
-#[derive(Clone, PartialEq)]
-pub struct PyStageCounts {
-    inner: StageCounts,
-}
-
-#[pymethods]
-impl PyStageCounts {
-    /// Step 2: the circumscribed circles are disjoint (free).
-    #[getter]
-    fn circumscribed_free(&self) -> u32 {
-        self.inner.circumscribed_free
+py_record! {
+    /// How many (sample, target) pairs each stage of the four-stage collision
+    /// check decided; the check of a path stops at its first colliding pair.
+    #[pyclass(name = "StageCounts", module = "aes._core", frozen)]
+    #[derive(Clone, PartialEq)]
+    pub struct PyStageCounts {
+        pub inner: StageCounts,
     }
-
-    /// Step 3: two inscribed circles overlap (collision).
-    #[getter]
-    fn inscribed_hit(&self) -> u32 {
-        self.inner.inscribed_hit
+    name = "StageCounts";
+    fields(s, py) {
+        /// Step 2: the circumscribed circles are disjoint (free).
+        circumscribed_free: u32 = s.inner.circumscribed_free;
+        /// Step 3: two inscribed circles overlap (collision).
+        inscribed_hit: u32 = s.inner.inscribed_hit;
+        /// Step 4: the SAT found a separating axis (free).
+        sat_free: u32 = s.inner.sat_free;
+        /// Step 4: the SAT found an overlap (collision).
+        sat_hit: u32 = s.inner.sat_hit;
     }
-
-    /// Step 4: the SAT found a separating axis (free).
-    #[getter]
-    fn sat_free(&self) -> u32 {
-        self.inner.sat_free
+    derived {
+        /// All decisions (the sum of the four counts).
+        total: u32 = s.inner.total();
     }
-
-    /// Step 4: the SAT found an overlap (collision).
-    #[getter]
-    fn sat_hit(&self) -> u32 {
-        self.inner.sat_hit
-    }
-
-    /// All decisions (the sum of the four counts).
-    #[getter]
-    fn total(&self) -> u32 {
-        self.inner.total()
-    }
-
-    /// The four counts as a dict.
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let dict = PyDict::new(py);
-        dict.set_item("circumscribed_free", self.inner.circumscribed_free)?;
-        dict.set_item("inscribed_hit", self.inner.inscribed_hit)?;
-        dict.set_item("sat_free", self.inner.sat_free)?;
-        dict.set_item("sat_hit", self.inner.sat_hit)?;
-        Ok(dict)
-    }
-
-    fn __repr__(&self) -> String {
-        let c = &self.inner;
-        format!(
-            "StageCounts(circumscribed_free={}, inscribed_hit={}, sat_free={}, sat_hit={})",
-            c.circumscribed_free, c.inscribed_hit, c.sat_free, c.sat_hit
-        )
-    }
-}
-
-/// Verdict and cost of one path: rejected when its swept body leaves the
-/// drivable space (checked first) or a collision with a target cannot be
-/// excluded; C_path = C_severity + C_proximity (dimensionless; see the Rust
-/// docs of `aes_core::ranking` for the corrected cost terms).
-#[pyclass(name = "PathEvaluation", module = "aes._core", frozen)]
-#[derive(Clone, Copy)]
-pub struct PyPathEvaluation {
-    /// The core evaluation.
-    pub inner: PathEvaluation,
-}
-
-#[pymethods]
-impl PyPathEvaluation {
-    /// Inside the drivable space and collision-free.
-    #[getter]
-    fn feasible(&self) -> bool {
-        self.inner.feasible
-    }
-
-    /// `"ok"`, `"drivable"` (leaves the drivable space; takes precedence)
-    /// or `"collision"`.
-    #[getter]
-    fn reason(&self) -> &'static str {
-        reason_name(self.inner.reason)
-    }
-
-    /// Coarse-grid time of the first possible collision, s (path clock), or
-    /// None (computed even when the path also leaves the drivable space).
-    #[getter]
-    fn collision_time_s(&self) -> Option<f64> {
-        self.inner.collision_time_s
-    }
-
-    /// Index (in the `targets` passed) of the target of that collision, or
-    /// None.
-    #[getter]
-    fn target_index(&self) -> Option<usize> {
-        self.inner.target_index
-    }
-
-    /// C_path = severity + proximity.
-    #[getter]
-    fn cost(&self) -> f64 {
-        self.inner.cost
-    }
-
-    /// C_severity: weighted time-L2 norms of the lateral and longitudinal
-    /// accelerations.
-    #[getter]
-    fn severity_cost(&self) -> f64 {
-        self.inner.severity_cost
-    }
-
-    /// C_proximity: K_prox times the time average of exp(−d_min/d_ref).
-    #[getter]
-    fn proximity_cost(&self) -> f64 {
-        self.inner.proximity_cost
-    }
-
-    /// Decisions per stage of the collision check.
-    #[getter]
-    fn stage_counts(&self) -> PyStageCounts {
-        PyStageCounts {
-            inner: self.inner.stage_counts,
+    methods {
+        #[gen_stub(skip)]
+        fn __eq__(
+            &self,
+            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
+        ) -> bool {
+            other.cast::<Self>().is_ok_and(|o| self == o.get())
         }
     }
+}
 
-    /// First coarse-grid time at which the swept body may leave the
-    /// drivable space, s, or None.
-    #[getter]
-    fn drivable_exit_time_s(&self) -> Option<f64> {
-        self.inner.drivable_exit_time_s
+py_record! {
+    /// Verdict and cost of one path (paper §IV-C).
+    ///
+    /// Rejected when its swept body leaves the drivable space (checked first) or
+    /// a collision with a target cannot be excluded. C_path = C_severity +
+    /// C_proximity (dimensionless; the corrected, grid-independent cost terms of
+    /// ``aes_core::ranking``).
+    #[pyclass(name = "PathEvaluation", module = "aes._core", frozen)]
+    #[derive(Clone, Copy)]
+    pub struct PyPathEvaluation {
+        pub inner: PathEvaluation,
     }
-
-    fn __repr__(&self) -> String {
-        let e = &self.inner;
-        format!(
-            "PathEvaluation(feasible={}, reason='{}', cost={:?}, collision_time_s={:?}, \
-             target_index={:?}, drivable_exit_time_s={:?})",
-            if e.feasible { "True" } else { "False" },
-            reason_name(e.reason),
-            e.cost,
-            e.collision_time_s,
-            e.target_index,
-            e.drivable_exit_time_s
-        )
+    name = "PathEvaluation";
+    fields(s, py) {
+        /// Inside the drivable space and collision-free.
+        feasible: bool = s.inner.feasible;
+        /// `"ok"`, `"drivable"` (leaves the drivable space; takes precedence)
+        /// or `"collision"`.
+        #[stub = "typing.Literal['ok', 'drivable', 'collision']"]
+        reason: &'static str = reason_name(s.inner.reason);
+        /// C_path = severity + proximity.
+        cost: f64 = s.inner.cost;
+        /// Coarse-grid time of the first possible collision, s (path clock), or
+        /// None (computed even when the path also leaves the drivable space).
+        collision_time_s: Option<f64> = s.inner.collision_time_s;
+        /// Index (in the `targets` passed) of the target of that collision, or
+        /// None.
+        target_index: Option<usize> = s.inner.target_index;
+        /// First coarse-grid time at which the swept body may leave the
+        /// drivable space, s, or None.
+        drivable_exit_time_s: Option<f64> = s.inner.drivable_exit_time_s;
     }
+    hidden {
+        /// C_severity: weighted time-L2 norms of the lateral and longitudinal
+        /// accelerations.
+        severity_cost: f64 = s.inner.severity_cost;
+        /// C_proximity: K_prox times the time average of exp(−d_min/d_ref).
+        proximity_cost: f64 = s.inner.proximity_cost;
+        /// Decisions per stage of the collision check.
+        stage_counts: PyStageCounts = PyStageCounts { inner: s.inner.stage_counts };
+    }
+    methods {}
 }
 
 /// The `paths` argument: a sequence of at most `MAX_PATHS` `aes.Path`.
@@ -189,20 +119,38 @@ fn paths_arg(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Path>> {
         .collect()
 }
 
-/// Rejects and costs every path (paper §IV-C): first the drivable-space
-/// check of the swept body, then the four-stage collision check against the
-/// predicted targets, then C_path = C_severity + C_proximity. Paths, target
-/// poses and the drivable space are in one frame: the road-aligned frame at
-/// the paths' t0 (as `plan_paths` returns them). Runs without the GIL.
+/// Rejects and costs every path (paper §IV-C), in order.
+///
+/// The drivable-space check of the swept body, then the four-stage
+/// collision check against the predicted targets (body inflated by
+/// ``tuning.safety_margin_m``, conservative between the coarse samples of
+/// ``tuning.coarse_dt_s``), then the cost. Paths, target poses and the
+/// drivable space share one frame: the road-aligned frame at the paths' t0.
+/// Runs without the GIL.
+///
+/// Raises:
+///     InputError: more than 32 paths (``paths``) or more than
+///         ``Target.MAX_TARGETS`` (16) targets (``targets``).
+///     TypeError: an argument (or item) of the wrong type.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (vehicle, tuning, paths, targets, drivable))]
 pub fn evaluate_paths(
     py: Python<'_>,
-    #[pyo3(from_py_with = convert::vehicle)] vehicle: Vehicle,
-    #[pyo3(from_py_with = convert::tuning)] tuning: Tuning,
+    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
+    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
+    vehicle: Vehicle,
+    #[pyo3(from_py_with = crate::tuning::tuning_arg)]
+    #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
+    tuning: Tuning,
+    #[gen_stub(override_type(type_repr = "collections.abc.Iterable[Path]", imports = ("collections.abc",)))]
     paths: &Bound<'_, PyAny>,
+    #[gen_stub(override_type(type_repr = "collections.abc.Iterable[Target]", imports = ("collections.abc",)))]
     targets: &Bound<'_, PyAny>,
-    drivable: &Bound<'_, PyAny>,
+    #[gen_stub(override_type(type_repr = "DrivableSpace", imports = ()))] drivable: &Bound<
+        '_,
+        PyAny,
+    >,
 ) -> PyResult<Vec<PyPathEvaluation>> {
     let paths = paths_arg(paths)?;
     let targets: Box<TargetSet> = target_set("targets", targets)?;
@@ -225,12 +173,15 @@ pub fn evaluate_paths(
 /// endless iterator cannot hang the call).
 const MAX_SELECT_ITEMS: usize = 1 << 20;
 
-/// Index of the feasible evaluation with the lowest cost (ties: the lowest
-/// index; a NaN cost is never selected), or None when no path is feasible
-/// (paper §IV-D).
+/// Index of the feasible evaluation with the lowest cost (ties: the
+/// lowest index; a NaN cost is never selected), or None (paper §IV-D).
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (evaluations))]
-pub fn select_path(evaluations: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+pub fn select_path(
+    #[gen_stub(override_type(type_repr = "collections.abc.Iterable[PathEvaluation]", imports = ("collections.abc",)))]
+    evaluations: &Bound<'_, PyAny>,
+) -> PyResult<Option<usize>> {
     const EXPECTED: &str = "a sequence of aes.PathEvaluation";
     let items = bounded_items("evaluations", evaluations, MAX_SELECT_ITEMS, EXPECTED)?;
     let evals = items

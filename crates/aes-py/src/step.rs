@@ -16,7 +16,6 @@
 use aes_core::aes::{
     Aes, AesConfig, EgoState, Faults, InputIssue, StepInput, StepOutput, TimeIssue,
 };
-use aes_core::control::ControlMode;
 use aes_core::path::Path;
 use aes_core::state_machine::{AesState, TransitionReason};
 use aes_core::target::TargetSet;
@@ -32,6 +31,7 @@ use crate::drivable::drivable_arg;
 use crate::error::{core_error, type_error};
 use crate::path::{PyPath, PyPathSamples};
 use crate::ranking::PyPathEvaluation;
+use crate::record::py_record;
 use crate::target::target_set;
 use crate::trigger::decision_name;
 use crate::tuning::PyTuning;
@@ -81,341 +81,221 @@ pub fn reason_name(reason: TransitionReason) -> &'static str {
     }
 }
 
-/// The ego's motion in a fixed odometry frame (any frame that does not move
-/// with the car, consistent from cycle to cycle). Not validated here:
-/// `Aes.step` reports a non-finite or out-of-range value as its
-/// `input_issue` (e.g. ``"ego.speed_mps"``).
-#[pyclass(name = "EgoState", module = "aes._core", frozen, eq)]
-#[derive(Clone, Copy, PartialEq)]
-pub struct PyEgoState {
-    inner: EgoState,
-}
-
-impl PyEgoState {
-    fn kwargs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let e = &self.inner;
-        let dict = PyDict::new(py);
-        dict.set_item("x_m", e.x_m)?;
-        dict.set_item("y_m", e.y_m)?;
-        dict.set_item("heading_rad", e.heading_rad)?;
-        dict.set_item("speed_mps", e.speed_mps)?;
-        dict.set_item("yaw_rate_radps", e.yaw_rate_radps)?;
-        dict.set_item("accel_x_mps2", e.accel_x_mps2)?;
-        dict.set_item("accel_y_mps2", e.accel_y_mps2)?;
-        dict.set_item("lateral_velocity_mps", e.lateral_velocity_mps)?;
-        Ok(dict)
+py_record! {
+    /// The ego's motion in a fixed odometry frame (any frame that does not
+    /// move with the car, consistent from cycle to cycle).
+    ///
+    /// Immutable, not validated: :meth:`Aes.step` reports a non-finite or
+    /// out-of-range value in ``StepOutput.input_issue`` (``"ego.speed_mps"``,
+    /// ...) and never raises for it. ``replace(**changes)`` returns a copy.
+    #[pyclass(name = "EgoState", module = "aes._core", frozen)]
+    #[derive(Clone, Copy, PartialEq)]
+    pub struct PyEgoState {
+        pub inner: EgoState,
     }
-}
+    name = "EgoState";
+    replace = all_fields;
+    fields(s, py) {
+        /// CoG x in the odometry frame, m.
+        x_m: f64 = s.inner.x_m;
+        /// CoG y in the odometry frame, m.
+        y_m: f64 = s.inner.y_m;
+        /// Heading in the odometry frame, rad.
+        heading_rad: f64 = s.inner.heading_rad;
+        /// Longitudinal speed, m/s (valid range [0, 100]).
+        speed_mps: f64 = s.inner.speed_mps;
+        /// Yaw rate, rad/s (positive to the left).
+        yaw_rate_radps: f64 = s.inner.yaw_rate_radps;
+        /// Longitudinal acceleration, m/s² (negative when braking).
+        accel_x_mps2: f64 = s.inner.accel_x_mps2;
+        /// Lateral acceleration, m/s² (positive to the left).
+        accel_y_mps2: f64 = s.inner.accel_y_mps2;
+        /// Lateral velocity of the CoG in the vehicle frame, m/s (0: unknown).
+        lateral_velocity_mps: f64 = s.inner.lateral_velocity_mps;
+    }
+    methods {
+        #[new]
+        #[pyo3(signature = (
+            *,
+            x_m,
+            y_m,
+            heading_rad,
+            speed_mps,
+            yaw_rate_radps,
+            accel_x_mps2 = 0.0,
+            accel_y_mps2 = 0.0,
+            lateral_velocity_mps = 0.0,
+        ))]
+        #[allow(clippy::too_many_arguments)]
+        fn new(
+            #[pyo3(from_py_with = convert::x_m)] x_m: f64,
+            #[pyo3(from_py_with = convert::y_m)] y_m: f64,
+            #[pyo3(from_py_with = convert::heading_rad)] heading_rad: f64,
+            #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
+            #[pyo3(from_py_with = convert::yaw_rate_radps)] yaw_rate_radps: f64,
+            #[pyo3(from_py_with = convert::accel_x_mps2)] accel_x_mps2: f64,
+            #[pyo3(from_py_with = convert::accel_y_mps2)] accel_y_mps2: f64,
+            #[pyo3(from_py_with = convert::lateral_velocity_mps)] lateral_velocity_mps: f64,
+        ) -> Self {
+            Self {
+                inner: EgoState {
+                    x_m,
+                    y_m,
+                    heading_rad,
+                    speed_mps,
+                    yaw_rate_radps,
+                    accel_x_mps2,
+                    accel_y_mps2,
+                    lateral_velocity_mps,
+                },
+            }
+        }
 
-#[pymethods]
-impl PyEgoState {
-    #[new]
-    #[pyo3(signature = (
-        *,
-        x_m,
-        y_m,
-        heading_rad,
-        speed_mps,
-        yaw_rate_radps,
-        accel_x_mps2 = 0.0,
-        accel_y_mps2 = 0.0,
-        lateral_velocity_mps = 0.0,
-    ))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        #[pyo3(from_py_with = convert::x_m)] x_m: f64,
-        #[pyo3(from_py_with = convert::y_m)] y_m: f64,
-        #[pyo3(from_py_with = convert::heading_rad)] heading_rad: f64,
-        #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
-        #[pyo3(from_py_with = convert::yaw_rate_radps)] yaw_rate_radps: f64,
-        #[pyo3(from_py_with = convert::accel_x_mps2)] accel_x_mps2: f64,
-        #[pyo3(from_py_with = convert::accel_y_mps2)] accel_y_mps2: f64,
-        #[pyo3(from_py_with = convert::lateral_velocity_mps)] lateral_velocity_mps: f64,
-    ) -> Self {
-        Self {
-            inner: EgoState {
-                x_m,
-                y_m,
-                heading_rad,
-                speed_mps,
-                yaw_rate_radps,
-                accel_x_mps2,
-                accel_y_mps2,
-                lateral_velocity_mps,
-            },
+        /// A copy with the given fields changed.
+        #[pyo3(signature = (**changes))]
+        #[gen_stub(skip)]
+        fn replace<'py>(
+            slf: &Bound<'py, Self>,
+            changes: Option<&Bound<'py, PyDict>>,
+        ) -> PyResult<Bound<'py, PyAny>> {
+            let kwargs = slf.get().field_dict(slf.py())?;
+            if let Some(changes) = changes {
+                kwargs.update(changes.as_mapping())?;
+            }
+            slf.get_type().call((), Some(&kwargs))
+        }
+
+        /// Pickle support.
+        fn __getnewargs_ex__<'py>(
+            &self,
+            py: Python<'py>,
+        ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+            Ok((PyTuple::empty(py), self.field_dict(py)?))
+        }
+
+        #[gen_stub(skip)]
+        fn __eq__(
+            &self,
+            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
+        ) -> bool {
+            other.cast::<Self>().is_ok_and(|o| self == o.get())
         }
     }
-
-    /// A copy with the given fields changed (same keywords as the
-    /// constructor).
-    #[pyo3(signature = (**changes))]
-    fn replace<'py>(
-        slf: &Bound<'py, Self>,
-        changes: Option<&Bound<'py, PyDict>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let kwargs = slf.get().kwargs(slf.py())?;
-        if let Some(changes) = changes {
-            kwargs.update(changes.as_mapping())?;
-        }
-        slf.get_type().call((), Some(&kwargs))
-    }
-
-    /// CoG x in the odometry frame, m.
-    #[getter]
-    fn x_m(&self) -> f64 {
-        self.inner.x_m
-    }
-
-    /// CoG y in the odometry frame, m.
-    #[getter]
-    fn y_m(&self) -> f64 {
-        self.inner.y_m
-    }
-
-    /// Heading in the odometry frame, rad.
-    #[getter]
-    fn heading_rad(&self) -> f64 {
-        self.inner.heading_rad
-    }
-
-    /// Longitudinal speed, m/s (valid range [0, 100]).
-    #[getter]
-    fn speed_mps(&self) -> f64 {
-        self.inner.speed_mps
-    }
-
-    /// Yaw rate, rad/s (positive to the left).
-    #[getter]
-    fn yaw_rate_radps(&self) -> f64 {
-        self.inner.yaw_rate_radps
-    }
-
-    /// Longitudinal acceleration, m/s² (negative when braking).
-    #[getter]
-    fn accel_x_mps2(&self) -> f64 {
-        self.inner.accel_x_mps2
-    }
-
-    /// Lateral acceleration, m/s² (positive to the left).
-    #[getter]
-    fn accel_y_mps2(&self) -> f64 {
-        self.inner.accel_y_mps2
-    }
-
-    /// Lateral velocity of the CoG in the vehicle frame, m/s (0: unknown).
-    #[getter]
-    fn lateral_velocity_mps(&self) -> f64 {
-        self.inner.lateral_velocity_mps
-    }
-
-    /// Pickle support.
-    fn __getnewargs_ex__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-        Ok((PyTuple::empty(py), self.kwargs(py)?))
-    }
-
-    fn __repr__(&self) -> String {
-        let e = &self.inner;
-        format!(
-            "EgoState(x_m={}, y_m={}, heading_rad={}, speed_mps={}, yaw_rate_radps={}, \
-             accel_x_mps2={}, accel_y_mps2={}, lateral_velocity_mps={})",
-            float_repr(e.x_m),
-            float_repr(e.y_m),
-            float_repr(e.heading_rad),
-            float_repr(e.speed_mps),
-            float_repr(e.yaw_rate_radps),
-            float_repr(e.accel_x_mps2),
-            float_repr(e.accel_y_mps2),
-            float_repr(e.lateral_velocity_mps),
-        )
-    }
 }
 
-/// What one cycle of `Aes.step` decided and commands.
-#[pyclass(name = "StepOutput", module = "aes._core", frozen)]
-pub struct PyStepOutput {
-    inner: StepOutput,
-    selected_path: Option<Path>,
-}
-
-#[pymethods]
-impl PyStepOutput {
-    /// State after this cycle: "off", "standby", "monitoring", "warning",
-    /// "in_regulation" or "aborted".
-    #[getter]
-    fn state(&self) -> &'static str {
-        state_name(self.inner.state)
+py_record! {
+    /// What one cycle of :meth:`Aes.step` decided and commands.
+    #[pyclass(name = "StepOutput", module = "aes._core", frozen)]
+    pub struct PyStepOutput {
+        pub inner: StepOutput,
+        pub selected_path: Option<Path>,
     }
-
-    /// Why the state machine chose it (snake_case, e.g.
-    /// "regulation_triggered", "manoeuvre_complete").
-    #[getter]
-    fn reason(&self) -> &'static str {
-        reason_name(self.inner.reason)
+    name = "StepOutput";
+    fields(s, py) {
+        /// State after this cycle: "off", "standby", "monitoring", "warning",
+        /// "in_regulation" or "aborted".
+        #[stub = "typing.Literal['off', 'standby', 'monitoring', 'warning', 'in_regulation', 'aborted']"]
+        state: &'static str = state_name(s.inner.state);
+        /// Why the state machine chose it (snake_case, e.g.
+        /// "regulation_triggered", "manoeuvre_complete").
+        reason: &'static str = reason_name(s.inner.reason);
+        /// The trigger decision of this cycle ("none" while regulating).
+        #[stub = "typing.Literal['none', 'warning', 'regulation', 'too_late']"]
+        trigger: &'static str = decision_name(s.inner.trigger);
+        /// Time to collision of the no-intervention path, s (inf: none).
+        ttc_s: f64 = s.inner.ttc_s;
+        /// Time to evade of the selected path, s (inf: no feasible path).
+        tte_s: f64 = s.inner.tte_s;
+        /// Road-wheel angle command, rad (the driver's angle when not steering).
+        steering_angle_rad: f64 = s.inner.steering_angle_rad;
+        /// Yaw moment realised by the differential braking, N·m (left positive).
+        yaw_moment_nm: f64 = s.inner.yaw_moment_nm;
     }
-
-    /// The trigger decision of this cycle ("none" while regulating).
-    #[getter]
-    fn trigger(&self) -> &'static str {
-        decision_name(self.inner.trigger)
-    }
-
-    /// Time to collision of the no-intervention path, s (inf: none).
-    #[getter]
-    fn ttc_s(&self) -> f64 {
-        self.inner.ttc_s
-    }
-
-    /// Time to evade of the selected path, s (inf: no feasible path).
-    #[getter]
-    fn tte_s(&self) -> f64 {
-        self.inner.tte_s
-    }
-
-    /// Road-wheel angle command, rad (the driver's angle when not steering).
-    #[getter]
-    fn steering_angle_rad(&self) -> f64 {
-        self.inner.steering_angle_rad
-    }
-
-    /// Yaw moment realised by the differential braking, N·m (left positive).
-    #[getter]
-    fn yaw_moment_nm(&self) -> f64 {
-        self.inner.yaw_moment_nm
-    }
-
-    /// Brake-force magnitudes [fl, fr, rl, rr], N (≥ 0), float64 (4,).
-    #[getter]
-    fn brake_forces_n<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.inner.brake_forces_n)
-    }
-
-    /// Lateral tracking error y_e (path − vehicle), m (0 outside regulation).
-    #[getter]
-    fn lateral_error_m(&self) -> f64 {
-        self.inner.lateral_error_m
-    }
-
-    /// Heading tracking error ψ_e (path − vehicle), rad.
-    #[getter]
-    fn heading_error_rad(&self) -> f64 {
-        self.inner.heading_error_rad
-    }
-
-    /// The path being driven (in regulation; in its own frame, see
-    /// `Aes.active_frame`), else the selected candidate of this cycle (in
-    /// the road-aligned frame at now), or None.
-    #[getter]
-    fn selected_path(&self) -> Option<PyPath> {
-        self.selected_path.map(|inner| PyPath { inner })
-    }
-
-    /// Index of the selected candidate in `Aes.path_set()`, or None.
-    #[getter]
-    fn selected_index(&self) -> Option<usize> {
-        self.inner.selected_index
-    }
-
-    /// A new path replaced the active one this cycle.
-    #[getter]
-    fn replanned(&self) -> bool {
-        self.inner.replanned
-    }
-
-    /// The manoeuvre started this cycle.
-    #[getter]
-    fn started(&self) -> bool {
-        self.inner.started
-    }
-
-    /// Paths planned this cycle.
-    #[getter]
-    fn paths_planned(&self) -> usize {
-        self.inner.paths_planned
-    }
-
-    /// Feasible paths among them.
-    #[getter]
-    fn paths_feasible(&self) -> usize {
-        self.inner.paths_feasible
-    }
-
-    /// Time along the active path, s (None outside regulation).
-    #[getter]
-    fn manoeuvre_time_s(&self) -> Option<f64> {
-        self.inner.manoeuvre_time_s
-    }
-
-    /// The actuation the controller used ("steering", "braking",
-    /// "combined"), or None when passive.
-    #[getter]
-    fn active_mode(&self) -> Option<&'static str> {
-        self.inner.active_mode.map(mode_name)
-    }
-
-    /// The input the core refused this cycle, by name (e.g.
-    /// "ego.speed_mps", "mu"), or None when all inputs were usable.
-    #[getter]
-    fn input_issue(&self) -> Option<&'static str> {
-        match self.inner.input_issue {
+    hidden {
+        /// Brake-force magnitudes [fl, fr, rl, rr], N (≥ 0), float64 (4,).
+        #[stub = "numpy.typing.NDArray[numpy.float64]"]
+        brake_forces_n: Py<PyArray1<f64>> = PyArray1::from_slice(py, &s.inner.brake_forces_n).unbind();
+        /// Lateral tracking error y_e (path − vehicle), m (0 outside regulation).
+        lateral_error_m: f64 = s.inner.lateral_error_m;
+        /// Heading tracking error ψ_e (path − vehicle), rad.
+        heading_error_rad: f64 = s.inner.heading_error_rad;
+        /// The path being driven (in regulation; in its own frame, see
+        /// `Aes.active_frame`), else the selected candidate of this cycle (in
+        /// the road-aligned frame at now), or None.
+        selected_path: Option<PyPath> = s.selected_path.map(|inner| PyPath { inner });
+        /// Index of the selected candidate in `Aes.path_set()`, or None.
+        selected_index: Option<usize> = s.inner.selected_index;
+        /// A new path replaced the active one this cycle.
+        replanned: bool = s.inner.replanned;
+        /// The manoeuvre started this cycle.
+        started: bool = s.inner.started;
+        /// Paths planned this cycle.
+        paths_planned: usize = s.inner.paths_planned;
+        /// Feasible paths among them.
+        paths_feasible: usize = s.inner.paths_feasible;
+        /// Time along the active path, s (None outside regulation).
+        manoeuvre_time_s: Option<f64> = s.inner.manoeuvre_time_s;
+        /// The actuation the controller used ("steering", "braking",
+        /// "combined"), or None when passive.
+        #[stub = "typing.Literal['steering', 'braking', 'combined'] | None"]
+        active_mode: Option<&'static str> = s.inner.active_mode.map(mode_name);
+        /// The input the core refused this cycle, by name (e.g.
+        /// "ego.speed_mps", "mu"), or None when all inputs were usable.
+        input_issue: Option<&'static str> = {
+match s.inner.input_issue {
             InputIssue::None => None,
             InputIssue::Invalid(field) => Some(field),
         }
-    }
-
-    /// Whether this cycle's `time_s` fitted the sequence of cycle times:
-    /// "stale" (it did not advance: the inputs were treated as a perception
-    /// loss), "jump" (more than 10 cycles forward or back: a running
-    /// manoeuvre is aborted), or None (regular).
-    #[getter]
-    fn time_issue(&self) -> Option<&'static str> {
-        match self.inner.time_issue {
+        };
+        /// Whether this cycle's `time_s` fitted the sequence of cycle times:
+        /// "stale" (it did not advance: the inputs were treated as a perception
+        /// loss), "jump" (more than 10 cycles forward or back: a running
+        /// manoeuvre is aborted), or None (regular).
+        #[stub = "typing.Literal['stale', 'jump'] | None"]
+        time_issue: Option<&'static str> = {
+match s.inner.time_issue {
             TimeIssue::None => None,
             TimeIssue::Stale => Some("stale"),
             TimeIssue::Jump => Some("jump"),
         }
+        };
+        /// Targets within `tuning.max_target_range_m` used this cycle.
+        targets_in_range: usize = s.inner.targets_in_range;
+        /// Targets dropped this cycle (invalid after the frame change).
+        dropped_targets: usize = s.inner.dropped_targets;
+        /// The active path failed its validity check this cycle.
+        active_path_invalid: bool = s.inner.active_path_invalid;
     }
-
-    /// Targets within `tuning.max_target_range_m` used this cycle.
-    #[getter]
-    fn targets_in_range(&self) -> usize {
-        self.inner.targets_in_range
-    }
-
-    /// Targets dropped this cycle (invalid after the frame change).
-    #[getter]
-    fn dropped_targets(&self) -> usize {
-        self.inner.dropped_targets
-    }
-
-    /// The active path failed its validity check this cycle.
-    #[getter]
-    fn active_path_invalid(&self) -> bool {
-        self.inner.active_path_invalid
-    }
-
-    fn __repr__(&self) -> String {
-        let o = &self.inner;
-        format!(
-            "StepOutput(state='{}', reason='{}', trigger='{}', ttc_s={}, tte_s={}, \
-             steering_angle_rad={}, yaw_moment_nm={})",
-            state_name(o.state),
-            reason_name(o.reason),
-            decision_name(o.trigger),
-            float_repr(o.ttc_s),
-            float_repr(o.tte_s),
-            float_repr(o.steering_angle_rad),
-            float_repr(o.yaw_moment_nm),
-        )
-    }
+    methods {}
 }
 
-/// The AES function: configuration plus the memory carried between cycles.
+/// The AES function (paper Fig. "Proposed architecture"): configuration
+/// plus the memory carried between cycles.
+///
+/// Each :meth:`step` runs every block once: capability estimation, path
+/// planning, rejection, ranking and selection, the TTC/TTE trigger,
+/// monitoring and replanning of the active path, state control and motion
+/// control. The core struct lives on the heap. PyO3's borrow flag
+/// serialises access: using one instance from two threads at once raises
+/// ``RuntimeError`` rather than racing.
+///
+/// Args:
+///     mode: the actuation of the manoeuvre.
+///     cycle_dt_s: period of :meth:`step`, in [0.001, 1] s.
+///
+/// Raises:
+///     InputError: an invalid ``cycle_dt_s`` or ``mode``.
+///     TypeError: an argument of the wrong type.
+#[pyo3_stub_gen::derive::gen_stub_pyclass]
 #[pyclass(name = "Aes", module = "aes._core")]
 pub struct PyAes {
     inner: Box<Aes>,
+}
+
+/// The `mode` argument as its word (the signature's default is a word, so
+/// the stub and `help()` show `mode='combined'`).
+fn mode_word(obj: &Bound<'_, PyAny>) -> PyResult<&'static str> {
+    mode_arg(obj).map(mode_name)
 }
 
 /// The `ego` argument.
@@ -446,6 +326,7 @@ named_flags!(
     fatal_fault,
 );
 
+#[pyo3_stub_gen::derive::gen_stub_pymethods]
 #[pymethods]
 impl PyAes {
     /// Aes(vehicle, tuning, *, mode='combined', cycle_dt_s=0.01)
@@ -454,15 +335,23 @@ impl PyAes {
     /// "combined"); `cycle_dt_s`: the period of `step`, in [0.001, 1] s.
     #[new]
     #[pyo3(
-        signature = (vehicle, tuning, *, mode = ControlMode::Combined, cycle_dt_s = 0.01),
+        signature = (vehicle, tuning, *, mode = "combined", cycle_dt_s = 0.01),
         text_signature = "(vehicle, tuning, *, mode='combined', cycle_dt_s=0.01)"
     )]
     fn new(
-        #[pyo3(from_py_with = convert::vehicle)] vehicle: Vehicle,
-        #[pyo3(from_py_with = convert::tuning)] tuning: Tuning,
-        #[pyo3(from_py_with = mode_arg)] mode: ControlMode,
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
+        #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
+        vehicle: Vehicle,
+        #[pyo3(from_py_with = crate::tuning::tuning_arg)]
+        #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
+        tuning: Tuning,
+        #[pyo3(from_py_with = mode_word)]
+        #[gen_stub(override_type(type_repr = "typing.Literal['steering', 'braking', 'combined']", imports = ("typing",)))]
+        mode: &'static str,
         #[pyo3(from_py_with = convert::cycle_dt_s)] cycle_dt_s: f64,
     ) -> PyResult<Self> {
+        let mode = mode_arg(&pyo3::types::PyString::new(py, mode))?;
         let aes = Aes::new(AesConfig {
             vehicle,
             tuning,
@@ -475,15 +364,31 @@ impl PyAes {
         })
     }
 
-    /// One cycle of the whole pipeline (frames, capability estimation, path
-    /// planning, rejection, ranking, selection, trigger, active-path
-    /// monitoring and replanning, state control, motion control).
+    /// One cycle of the whole pipeline.
     ///
-    /// `targets`: a sequence of `aes.Target` in the ego's current vehicle
-    /// frame (x forward, y left, origin at the CoG), predictions starting
-    /// now. `drivable`: the space along the road through the ego's CoG
-    /// (limits relative to the ego, road curvature, blocked regions) with
-    /// the ego's `heading_to_road_rad`. Runs without the GIL.
+    /// Args:
+    ///     time_s: time of this cycle, s (monotonic).
+    ///     ego: the ego's motion in the odometry frame.
+    ///     targets: in the ego's current vehicle frame (x forward, y left,
+    ///         origin at the CoG), predictions starting now.
+    ///     drivable: the space along the road through the ego's CoG (limits
+    ///         relative to the ego), with the ego's ``heading_to_road_rad``.
+    ///     driver_steering_angle_rad: measured road-wheel angle, rad.
+    ///     driver_override: the driver acts against the manoeuvre.
+    ///     perception_ok: perception delivers a valid object list.
+    ///     enable: the function is switched on.
+    ///     reset: re-initialise after a fatal fault.
+    ///     brake_fault, steering_fault: the actuator cannot follow commands.
+    ///     fatal_fault: rules out further operation (latched until reset).
+    ///     mu: tyre-road friction estimate, valid range [0.05, 1.5].
+    ///
+    /// Never raises for a per-cycle value (NaN, out of range): the core
+    /// reports it in ``input_issue`` and does not intervene. Runs without the
+    /// GIL.
+    ///
+    /// Raises:
+    ///     TypeError: an argument of the wrong type (flags must be bool).
+    ///     InputError: more than ``Target.MAX_TARGETS`` targets.
     #[pyo3(signature = (
         *,
         time_s,
@@ -505,9 +410,15 @@ impl PyAes {
         &mut self,
         py: Python<'_>,
         #[pyo3(from_py_with = convert::time_s)] time_s: f64,
-        #[pyo3(from_py_with = ego_arg)] ego: EgoState,
+        #[pyo3(from_py_with = ego_arg)]
+        #[gen_stub(override_type(type_repr = "EgoState", imports = ()))]
+        ego: EgoState,
+        #[gen_stub(override_type(type_repr = "collections.abc.Iterable[Target]", imports = ("collections.abc",)))]
         targets: &Bound<'_, PyAny>,
-        drivable: &Bound<'_, PyAny>,
+        #[gen_stub(override_type(type_repr = "DrivableSpace", imports = ()))] drivable: &Bound<
+            '_,
+            PyAny,
+        >,
         #[pyo3(from_py_with = convert::driver_steering_angle_rad)] driver_steering_angle_rad: f64,
         #[pyo3(from_py_with = driver_override)] driver_override: bool,
         #[pyo3(from_py_with = perception_ok)] perception_ok: bool,
@@ -561,6 +472,7 @@ impl PyAes {
 
     /// The current state ("off", "standby", ...).
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "typing.Literal['off', 'standby', 'monitoring', 'warning', 'in_regulation', 'aborted']", imports = ("typing",)))]
     fn state(&self) -> &'static str {
         state_name(self.inner.state())
     }
@@ -573,6 +485,7 @@ impl PyAes {
 
     /// The actuation of the manoeuvre ("steering", "braking", "combined").
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "typing.Literal['steering', 'braking', 'combined']", imports = ("typing",)))]
     fn mode(&self) -> &'static str {
         mode_name(self.inner.config().mode)
     }
@@ -599,8 +512,8 @@ impl PyAes {
         }
     }
 
-    /// The path set of the last cycle that planned (left paths, then right
-    /// ones; road-aligned frame of that cycle).
+    /// The path set of the last cycle that planned (left, then right;
+    /// road-aligned frame of that cycle).
     fn path_set(&self) -> Vec<PyPath> {
         self.inner
             .path_set()
@@ -610,7 +523,7 @@ impl PyAes {
             .collect()
     }
 
-    /// The evaluations of `path_set()`, in the same order.
+    /// The evaluations of :meth:`path_set`, in the same order.
     fn evaluations(&self) -> Vec<PyPathEvaluation> {
         self.inner
             .evaluations()
@@ -619,8 +532,8 @@ impl PyAes {
             .collect()
     }
 
-    /// The path being driven (in its own frame, see `active_frame`), or None
-    /// outside regulation.
+    /// The path being driven (in its own frame, see :attr:`active_frame`),
+    /// or None outside regulation.
     fn active_path(&self) -> Option<PyPath> {
         self.inner
             .active_path()

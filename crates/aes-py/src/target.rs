@@ -12,10 +12,10 @@ use numpy::{PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 
-use crate::config::float_repr;
 use crate::convert::{self, bounded_items};
 use crate::error::{core_error, input_error, type_error};
 use crate::path::freeze;
+use crate::record::py_record;
 
 /// `"pedestrian"` | `"cyclist"` | `"vehicle"` | `"static"`.
 pub fn kind_name(kind: TargetKind) -> &'static str {
@@ -41,6 +41,12 @@ fn kind_arg(obj: &Bound<'_, PyAny>) -> PyResult<TargetKind> {
         "static" => Ok(TargetKind::Static),
         _ => Err(input_error("kind", &format!("must be {EXPECTED}"), None)),
     }
+}
+
+/// The `kind` argument as its word (the signature's default is a word, so
+/// the stub and `help()` show `kind='pedestrian'`).
+fn kind_word(obj: &Bound<'_, PyAny>) -> PyResult<&'static str> {
+    kind_arg(obj).map(kind_name)
 }
 
 /// The `trajectory` argument: an array-like of shape (N, 4), rows
@@ -87,16 +93,197 @@ fn trajectory_arg(obj: &Bound<'_, PyAny>) -> PyResult<Trajectory> {
     Trajectory::new(&points).map_err(core_error)
 }
 
-/// A measured target: the centre of its box, the heading of its length
-/// axis, its size and its CTRA motion state (constant turn rate and
-/// acceleration), or an explicit predicted trajectory.
-#[pyclass(name = "Target", module = "aes._core", frozen, eq)]
-#[derive(Clone, PartialEq)]
-pub struct PyTarget {
-    /// The validated core target.
-    pub inner: Target,
-    /// Its explicit prediction, if any (CTRA otherwise).
-    pub trajectory: Option<Trajectory>,
+py_record! {
+    /// A measured road user or obstacle: the centre of its box, the heading
+    /// of its length axis, its size and its CTRA motion state (constant turn rate
+    /// and acceleration), or an explicit predicted trajectory.
+    ///
+    /// Immutable and validated when built; ``replace(**changes)`` returns a
+    /// validated copy. Poses are in the frame of the paths they are checked
+    /// against: the road-aligned frame at t0 for :func:`evaluate_paths`, the
+    /// ego's current vehicle frame for :meth:`Aes.step`.
+    ///
+    /// Args:
+    ///     x_m, y_m: box centre, m.
+    ///     heading_rad: heading of the length axis and of the velocity, rad.
+    ///     speed_mps: speed along the heading, m/s (≥ 0).
+    ///     length_m, width_m: full size, m (≥ 0).
+    ///     yaw_rate_radps: yaw rate ω, rad/s (positive to the left).
+    ///     accel_mps2: longitudinal acceleration, m/s² (a braking target stops
+    ///         and then holds its pose).
+    ///     kind: what the target is; a ``"static"`` target must have zero speed,
+    ///         yaw rate and acceleration.
+    ///     trajectory: an explicit prediction instead of CTRA: an array-like of
+    ///         shape (N, 4), rows (t_s, x_m, y_m, heading_rad), 1 ≤ N ≤
+    ///         ``Target.MAX_TRAJECTORY_POINTS``, times strictly increasing
+    ///         (prediction times, s since the measurement); poses are linearly
+    ///         interpolated and held at the ends.
+    ///
+    /// Raises:
+    ///     InputError: a field that is non-finite, negative (speed, sizes) or
+    ///         inconsistent (a moving ``"static"`` target); a trajectory of the
+    ///         wrong shape, with non-finite values (``trajectory.x_m``, ...) or
+    ///         non-increasing times (``trajectory.time_s``).
+    ///     TypeError: an argument of the wrong type.
+    #[pyclass(name = "Target", module = "aes._core", frozen)]
+    #[derive(Clone, PartialEq)]
+    pub struct PyTarget {
+        pub inner: Target,
+        pub trajectory: Option<Trajectory>,
+    }
+    name = "Target";
+    replace = all_fields;
+    fields(s, py) {
+        /// Box centre x, m.
+        x_m: f64 = s.inner.x_m;
+        /// Box centre y, m (positive to the left).
+        y_m: f64 = s.inner.y_m;
+        /// Heading of the length axis (and of the velocity), rad.
+        heading_rad: f64 = s.inner.heading_rad;
+        /// Speed along the heading, m/s (≥ 0).
+        speed_mps: f64 = s.inner.speed_mps;
+        /// Length along the heading, m.
+        length_m: f64 = s.inner.length_m;
+        /// Width, m.
+        width_m: f64 = s.inner.width_m;
+        /// Yaw rate ω, rad/s (positive to the left).
+        yaw_rate_radps: f64 = s.inner.yaw_rate_radps;
+        /// Longitudinal acceleration, m/s² (negative: braking).
+        accel_mps2: f64 = s.inner.accel_mps2;
+        /// `"pedestrian"`, `"cyclist"`, `"vehicle"` or `"static"`.
+        #[stub = "typing.Literal['pedestrian', 'cyclist', 'vehicle', 'static']"]
+        kind: &'static str = kind_name(s.inner.kind);
+    }
+    hidden {
+        /// The explicit prediction as a read-only (N, 4) float64 array with
+        /// columns (t_s, x_m, y_m, heading_rad), or None (CTRA).
+        #[stub = "numpy.typing.NDArray[numpy.float64] | None"]
+        trajectory: Option<Py<PyArray2<f64>>> = s.trajectory_array(py)?.map(Bound::unbind);
+    }
+    methods {
+        #[new]
+        #[pyo3(
+            signature = (
+                *,
+                x_m,
+                y_m,
+                heading_rad,
+                speed_mps,
+                length_m,
+                width_m,
+                yaw_rate_radps = 0.0,
+                accel_mps2 = 0.0,
+                kind = "pedestrian",
+                trajectory = None,
+            ),
+            text_signature = "(*, x_m, y_m, heading_rad, speed_mps, length_m, width_m, \
+                              yaw_rate_radps=0.0, accel_mps2=0.0, kind='pedestrian', trajectory=None)"
+        )]
+        #[allow(clippy::too_many_arguments)]
+        fn new(
+            py: Python<'_>,
+            #[pyo3(from_py_with = convert::x_m)] x_m: f64,
+            #[pyo3(from_py_with = convert::y_m)] y_m: f64,
+            #[pyo3(from_py_with = convert::heading_rad)] heading_rad: f64,
+            #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
+            #[pyo3(from_py_with = convert::length_m)] length_m: f64,
+            #[pyo3(from_py_with = convert::width_m)] width_m: f64,
+            #[pyo3(from_py_with = convert::yaw_rate_radps)] yaw_rate_radps: f64,
+            #[pyo3(from_py_with = convert::accel_mps2)] accel_mps2: f64,
+            #[pyo3(from_py_with = kind_word)]
+            #[gen_stub(override_type(type_repr = "typing.Literal['pedestrian', 'cyclist', 'vehicle', 'static']", imports = ("typing",)))]
+            kind: &'static str,
+            #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike | None", imports = ("numpy.typing",)))]
+            trajectory: Option<&Bound<'_, PyAny>>,
+        ) -> PyResult<Self> {
+            let kind = kind_arg(&PyString::new(py, kind))?;
+            let inner = Target {
+                x_m,
+                y_m,
+                heading_rad,
+                speed_mps,
+                length_m,
+                width_m,
+                yaw_rate_radps,
+                accel_mps2,
+                kind,
+            };
+            inner.validate().map_err(core_error)?;
+            let trajectory = match trajectory {
+                Some(obj) if !obj.is_none() => Some(trajectory_arg(obj)?),
+                _ => None,
+            };
+            Ok(Self { inner, trajectory })
+        }
+
+        /// A validated copy with the given fields changed (``trajectory=None``
+        /// drops an explicit prediction).
+        #[pyo3(signature = (**changes))]
+        #[gen_stub(skip)]
+        fn replace<'py>(
+            slf: &Bound<'py, Self>,
+            changes: Option<&Bound<'py, PyDict>>,
+        ) -> PyResult<Bound<'py, PyAny>> {
+            let py = slf.py();
+            let kwargs = slf.get().field_dict(py)?;
+            if let Some(changes) = changes {
+                kwargs.update(changes.as_mapping())?;
+            }
+            slf.get_type().call((), Some(&kwargs))
+        }
+
+        /// The box pose (x_m, y_m, heading_rad) at prediction time ``time_s``
+        /// (s since the measurement; negative times hold the measured pose).
+        ///
+        /// Raises:
+        ///     InputError: ``time_s`` is not finite.
+        #[pyo3(signature = (time_s))]
+        fn pose_at(
+            &self,
+            #[pyo3(from_py_with = convert::time_s)] time_s: f64,
+        ) -> PyResult<(f64, f64, f64)> {
+            if !time_s.is_finite() {
+                return Err(core_error(AesError::NonFinite { field: "time_s" }));
+            }
+            Ok(match &self.trajectory {
+                Some(trajectory) => trajectory.pose_at(time_s),
+                None => {
+                    let s = self.inner.state_at(time_s);
+                    (s.x_m, s.y_m, s.heading_rad)
+                }
+            })
+        }
+
+        /// Pickle support: rebuilt (and re-validated) from its keywords.
+        fn __getnewargs_ex__<'py>(
+            &self,
+            py: Python<'py>,
+        ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+            Ok((PyTuple::empty(py), self.field_dict(py)?))
+        }
+
+        /// Most targets one call accepts.
+        #[classattr]
+        #[allow(non_snake_case)]
+        fn MAX_TARGETS() -> usize {
+            MAX_TARGETS
+        }
+
+        /// Most points of an explicit trajectory.
+        #[classattr]
+        #[allow(non_snake_case)]
+        fn MAX_TRAJECTORY_POINTS() -> usize {
+            MAX_PREDICTED_POINTS
+        }
+
+        #[gen_stub(skip)]
+        fn __eq__(
+            &self,
+            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
+        ) -> bool {
+            other.cast::<Self>().is_ok_and(|o| self == o.get())
+        }
+    }
 }
 
 impl PyTarget {
@@ -109,23 +296,6 @@ impl PyTarget {
             Some(trajectory) => set.push_with_trajectory(self.inner, trajectory.clone()),
             None => set.push(self.inner),
         }
-    }
-
-    /// The keyword arguments that rebuild this target.
-    fn kwargs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let t = &self.inner;
-        let dict = PyDict::new(py);
-        dict.set_item("x_m", t.x_m)?;
-        dict.set_item("y_m", t.y_m)?;
-        dict.set_item("heading_rad", t.heading_rad)?;
-        dict.set_item("speed_mps", t.speed_mps)?;
-        dict.set_item("length_m", t.length_m)?;
-        dict.set_item("width_m", t.width_m)?;
-        dict.set_item("yaw_rate_radps", t.yaw_rate_radps)?;
-        dict.set_item("accel_mps2", t.accel_mps2)?;
-        dict.set_item("kind", kind_name(t.kind))?;
-        dict.set_item("trajectory", self.trajectory_array(py)?)?;
-        Ok(dict)
     }
 
     fn trajectory_array<'py>(
@@ -164,198 +334,4 @@ pub fn target_set(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<Box<TargetSet
             .map_err(|e| input_error(field, &e.to_string(), None))?;
     }
     Ok(set)
-}
-
-#[pymethods]
-impl PyTarget {
-    /// Target(*, x_m, y_m, heading_rad, speed_mps, length_m, width_m,
-    /// yaw_rate_radps=0.0, accel_mps2=0.0, kind='pedestrian', trajectory=None)
-    #[new]
-    #[pyo3(
-        signature = (
-            *,
-            x_m,
-            y_m,
-            heading_rad,
-            speed_mps,
-            length_m,
-            width_m,
-            yaw_rate_radps = 0.0,
-            accel_mps2 = 0.0,
-            kind = TargetKind::Pedestrian,
-            trajectory = None,
-        ),
-        text_signature = "(*, x_m, y_m, heading_rad, speed_mps, length_m, width_m, \
-                          yaw_rate_radps=0.0, accel_mps2=0.0, kind='pedestrian', trajectory=None)"
-    )]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        #[pyo3(from_py_with = convert::x_m)] x_m: f64,
-        #[pyo3(from_py_with = convert::y_m)] y_m: f64,
-        #[pyo3(from_py_with = convert::heading_rad)] heading_rad: f64,
-        #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
-        #[pyo3(from_py_with = convert::length_m)] length_m: f64,
-        #[pyo3(from_py_with = convert::width_m)] width_m: f64,
-        #[pyo3(from_py_with = convert::yaw_rate_radps)] yaw_rate_radps: f64,
-        #[pyo3(from_py_with = convert::accel_mps2)] accel_mps2: f64,
-        #[pyo3(from_py_with = kind_arg)] kind: TargetKind,
-        trajectory: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<Self> {
-        let inner = Target {
-            x_m,
-            y_m,
-            heading_rad,
-            speed_mps,
-            length_m,
-            width_m,
-            yaw_rate_radps,
-            accel_mps2,
-            kind,
-        };
-        inner.validate().map_err(core_error)?;
-        let trajectory = match trajectory {
-            Some(obj) if !obj.is_none() => Some(trajectory_arg(obj)?),
-            _ => None,
-        };
-        Ok(Self { inner, trajectory })
-    }
-
-    /// A validated copy with the given fields changed (same keywords as the
-    /// constructor; `trajectory=None` drops an explicit prediction).
-    #[pyo3(signature = (**changes))]
-    fn replace<'py>(
-        slf: &Bound<'py, Self>,
-        changes: Option<&Bound<'py, PyDict>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let py = slf.py();
-        let kwargs = slf.get().kwargs(py)?;
-        if let Some(changes) = changes {
-            kwargs.update(changes.as_mapping())?;
-        }
-        slf.get_type().call((), Some(&kwargs))
-    }
-
-    /// The box pose (x_m, y_m, heading_rad) at prediction time `time_s` ≥ 0
-    /// (s since the measurement; negative times hold the measured pose): the
-    /// CTRA prediction (a braking target stops and holds its pose), or the
-    /// explicit trajectory, linearly interpolated and held at its ends.
-    #[pyo3(signature = (time_s))]
-    fn pose_at(
-        &self,
-        #[pyo3(from_py_with = convert::time_s)] time_s: f64,
-    ) -> PyResult<(f64, f64, f64)> {
-        if !time_s.is_finite() {
-            return Err(core_error(AesError::NonFinite { field: "time_s" }));
-        }
-        Ok(match &self.trajectory {
-            Some(trajectory) => trajectory.pose_at(time_s),
-            None => {
-                let s = self.inner.state_at(time_s);
-                (s.x_m, s.y_m, s.heading_rad)
-            }
-        })
-    }
-
-    /// Box centre x, m.
-    #[getter]
-    fn x_m(&self) -> f64 {
-        self.inner.x_m
-    }
-
-    /// Box centre y, m (positive to the left).
-    #[getter]
-    fn y_m(&self) -> f64 {
-        self.inner.y_m
-    }
-
-    /// Heading of the length axis (and of the velocity), rad.
-    #[getter]
-    fn heading_rad(&self) -> f64 {
-        self.inner.heading_rad
-    }
-
-    /// Speed along the heading, m/s (≥ 0).
-    #[getter]
-    fn speed_mps(&self) -> f64 {
-        self.inner.speed_mps
-    }
-
-    /// Length along the heading, m.
-    #[getter]
-    fn length_m(&self) -> f64 {
-        self.inner.length_m
-    }
-
-    /// Width, m.
-    #[getter]
-    fn width_m(&self) -> f64 {
-        self.inner.width_m
-    }
-
-    /// Yaw rate ω, rad/s (positive to the left).
-    #[getter]
-    fn yaw_rate_radps(&self) -> f64 {
-        self.inner.yaw_rate_radps
-    }
-
-    /// Longitudinal acceleration, m/s² (negative: braking).
-    #[getter]
-    fn accel_mps2(&self) -> f64 {
-        self.inner.accel_mps2
-    }
-
-    /// `"pedestrian"`, `"cyclist"`, `"vehicle"` or `"static"`.
-    #[getter]
-    fn kind(&self) -> &'static str {
-        kind_name(self.inner.kind)
-    }
-
-    /// The explicit prediction as a read-only (N, 4) float64 array with
-    /// columns (t_s, x_m, y_m, heading_rad), or None (CTRA).
-    #[getter]
-    fn trajectory<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
-        self.trajectory_array(py)
-    }
-
-    /// Pickle support: rebuilt (and re-validated) from its keywords.
-    fn __getnewargs_ex__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-        Ok((PyTuple::empty(py), self.kwargs(py)?))
-    }
-
-    fn __repr__(&self) -> String {
-        let t = &self.inner;
-        let trajectory = self.trajectory.as_ref().map_or_else(String::new, |tr| {
-            format!(", trajectory=<{} points>", tr.points().len())
-        });
-        format!(
-            "Target(x_m={}, y_m={}, heading_rad={}, speed_mps={}, length_m={}, width_m={}, \
-             yaw_rate_radps={}, accel_mps2={}, kind='{}'{trajectory})",
-            float_repr(t.x_m),
-            float_repr(t.y_m),
-            float_repr(t.heading_rad),
-            float_repr(t.speed_mps),
-            float_repr(t.length_m),
-            float_repr(t.width_m),
-            float_repr(t.yaw_rate_radps),
-            float_repr(t.accel_mps2),
-            kind_name(t.kind),
-        )
-    }
-
-    /// Most targets one call accepts.
-    #[classattr]
-    #[allow(non_snake_case)]
-    fn MAX_TARGETS() -> usize {
-        MAX_TARGETS
-    }
-
-    /// Most points of an explicit trajectory.
-    #[classattr]
-    #[allow(non_snake_case)]
-    fn MAX_TRAJECTORY_POINTS() -> usize {
-        MAX_PREDICTED_POINTS
-    }
 }

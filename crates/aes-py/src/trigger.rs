@@ -17,22 +17,24 @@ pub fn decision_name(decision: TriggerDecision) -> &'static str {
     }
 }
 
-/// The trigger decision for one cycle, with m = `tuning.trigger_margin_s`
-/// and w = `tuning.warning_time_s` (boundaries inclusive as the paper
-/// writes them):
+/// The evasive trigger (paper §IV-E), with m = ``tuning.trigger_margin_s``
+/// and w = ``tuning.warning_time_s``, boundaries inclusive:
 ///
 /// - TTC < TTE → "too_late";
 /// - TTE ≤ TTC ≤ TTE + m → "regulation";
 /// - TTE + m < TTC ≤ TTE + m + w → "warning";
-/// - otherwise, TTC = +∞ (no collision predicted) or a NaN input → "none".
+/// - otherwise, TTC = +inf (no collision predicted) or a NaN → "none".
 ///
-/// TTE = +∞ (no feasible path) makes every finite TTC "too_late".
+/// TTE = +inf (no feasible path) makes every finite TTC "too_late".
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (*, ttc_s, tte_s, tuning))]
 pub fn trigger_decision(
     #[pyo3(from_py_with = convert::ttc_s)] ttc_s: f64,
     #[pyo3(from_py_with = convert::tte_s)] tte_s: f64,
-    #[pyo3(from_py_with = convert::tuning)] tuning: Tuning,
+    #[pyo3(from_py_with = crate::tuning::tuning_arg)]
+    #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
+    tuning: Tuning,
 ) -> &'static str {
     decision_name(core_trigger_decision(ttc_s, tte_s, &tuning))
 }

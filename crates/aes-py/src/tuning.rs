@@ -4,92 +4,17 @@
 //! Frozen like `Vehicle`. Every keyword is optional and defaults to
 //! `Tuning::standard()`; a TOML file, in contrast, must name every field.
 
-use std::hash::{Hash, Hasher};
 use std::path::PathBuf;
 
 use aes_core::limits::{LATERAL_ACCEL_TABLE_LEN, MAX_PATHS_PER_SIDE};
 use aes_core::{LateralAccelPoint, Tuning};
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
+use pyo3::types::{PyBytes, PyDict, PyString, PyTuple};
 
-use crate::config::{
-    float_repr, hash_bits, keyword_items, load_toml, path_arg, save_toml, unexpected_keyword,
-};
+use crate::config::{keyword_items, load_toml, path_arg, save_toml};
 use crate::convert::{self, flag, integer, real};
-use crate::error::{core_error, core_error_in, input_error, type_error};
-
-/// How a field is converted from and to Python.
-#[derive(Clone, Copy)]
-enum Kind {
-    Real(fn(&Tuning) -> f64, fn(&mut Tuning, f64)),
-    Count,
-    Flag(fn(&Tuning) -> bool, fn(&mut Tuning, bool)),
-    Table,
-    Poles,
-}
-
-/// One field of [`Tuning`].
-struct Field {
-    name: &'static str,
-    kind: Kind,
-}
-
-macro_rules! flag {
-    ($name:ident) => {
-        Field {
-            name: stringify!($name),
-            kind: Kind::Flag(|t| t.$name, |t, x| t.$name = x),
-        }
-    };
-}
-
-macro_rules! real {
-    ($name:ident) => {
-        Field {
-            name: stringify!($name),
-            kind: Kind::Real(|t| t.$name, |t, x| t.$name = x),
-        }
-    };
-}
-
-/// Every field of [`Tuning`], in declaration (and TOML) order.
-const FIELDS: [Field; 26] = [
-    real!(prebrake_time_s),
-    flag!(use_prebraking),
-    real!(max_heading_rad),
-    real!(max_curvature_rate_per_m_s),
-    real!(counter_steer_ratio),
-    Field {
-        name: "paths_per_side",
-        kind: Kind::Count,
-    },
-    real!(stabilisation_time_s),
-    real!(presample_dt_s),
-    real!(lateral_margin_m),
-    flag!(extra_offset),
-    real!(min_speed_mps),
-    Field {
-        name: "lateral_accel_threshold",
-        kind: Kind::Table,
-    },
-    real!(coarse_dt_s),
-    real!(fine_dt_s),
-    real!(safety_margin_m),
-    real!(cost_weight_lateral_accel),
-    real!(cost_weight_longitudinal_accel),
-    real!(cost_weight_proximity),
-    real!(proximity_reference_distance_m),
-    real!(tte_factor),
-    real!(trigger_margin_s),
-    real!(warning_time_s),
-    real!(max_target_range_m),
-    Field {
-        name: "controller_poles_per_s",
-        kind: Kind::Poles,
-    },
-    real!(brake_split_front),
-    real!(combined_brake_share),
-];
+use crate::error::{core_error, core_error_in, input_error, type_error, unexpected_keyword};
+use crate::record::py_record;
 
 const THRESHOLD_EXPECTED: &str = "a list of (speed_mps, lateral_accel_mps2) pairs";
 
@@ -151,9 +76,14 @@ fn fixed_items<'py>(
     }
 }
 
-/// Sets the threshold table of `tuning` from an iterable of pairs.
-fn set_threshold(tuning: &mut Tuning, obj: &Bound<'_, PyAny>) -> PyResult<()> {
+/// The threshold table from an iterable of `(speed_mps, lateral_accel_mps2)`
+/// pairs (field `FIELD`).
+fn threshold_table(
+    field: &str,
+    obj: &Bound<'_, PyAny>,
+) -> PyResult<heapless::Vec<LateralAccelPoint, LATERAL_ACCEL_TABLE_LEN>> {
     const FIELD: &str = "lateral_accel_threshold";
+    debug_assert_eq!(field, FIELD);
     let too_many = || format!("more than the capacity of {LATERAL_ACCEL_TABLE_LEN} points");
     let items = bounded_items(
         FIELD,
@@ -162,8 +92,7 @@ fn set_threshold(tuning: &mut Tuning, obj: &Bound<'_, PyAny>) -> PyResult<()> {
         THRESHOLD_EXPECTED,
         &too_many,
     )?;
-    let table = &mut tuning.lateral_accel_threshold;
-    table.clear();
+    let mut table = heapless::Vec::new();
     for item in &items {
         let pair = fixed_items(FIELD, item, 2, THRESHOLD_EXPECTED)?;
         let (Some(speed), Some(accel)) = (pair.first(), pair.get(1)) else {
@@ -177,98 +106,28 @@ fn set_threshold(tuning: &mut Tuning, obj: &Bound<'_, PyAny>) -> PyResult<()> {
             .push(point)
             .map_err(|_| input_error(FIELD, &too_many(), None))?;
     }
-    Ok(())
+    Ok(table)
 }
 
-impl Field {
-    /// Sets this field of `tuning` from a Python value.
-    fn apply(&self, tuning: &mut Tuning, obj: &Bound<'_, PyAny>) -> PyResult<()> {
-        match self.kind {
-            Kind::Real(_, set) => set(tuning, real(self.name, obj)?),
-            Kind::Count => {
-                let hi = i64::try_from(MAX_PATHS_PER_SIDE).unwrap_or(i64::MAX);
-                let n = integer(self.name, obj, 1, hi)?;
-                tuning.paths_per_side = usize::try_from(n).unwrap_or(0);
-            }
-            Kind::Flag(_, set) => set(tuning, flag(self.name, obj)?),
-            Kind::Table => set_threshold(tuning, obj)?,
-            Kind::Poles => {
-                let poles = fixed_items(self.name, obj, 2, "a pair of real numbers")?;
-                for (slot, pole) in tuning.controller_poles_per_s.iter_mut().zip(&poles) {
-                    *slot = real(self.name, pole)?;
-                }
-            }
-        }
-        Ok(())
-    }
+/// The number of paths per side, 1…`MAX_PATHS_PER_SIDE`.
+fn paths_count(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<usize> {
+    let hi = i64::try_from(MAX_PATHS_PER_SIDE).unwrap_or(i64::MAX);
+    let n = integer(field, obj, 1, hi)?;
+    usize::try_from(n).map_err(|_| input_error(field, "must be a positive integer", None))
+}
 
-    /// This field of `tuning` as a Python value.
-    fn read<'py>(&self, py: Python<'py>, tuning: &Tuning) -> PyResult<Bound<'py, PyAny>> {
-        Ok(match self.kind {
-            Kind::Real(get, _) => get(tuning).into_pyobject(py)?.into_any(),
-            Kind::Count => tuning.paths_per_side.into_pyobject(py)?.into_any(),
-            Kind::Flag(get, _) => get(tuning).into_pyobject(py)?.to_owned().into_any(),
-            Kind::Table => {
-                let pairs = threshold_pairs(tuning)
-                    .into_iter()
-                    .map(|(s, a)| PyTuple::new(py, [s, a]))
-                    .collect::<PyResult<Vec<_>>>()?;
-                PyList::new(py, pairs)?.into_any()
-            }
-            Kind::Poles => PyTuple::new(py, tuning.controller_poles_per_s)?.into_any(),
-        })
+/// A pair of real poles.
+fn poles(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
+    let items = fixed_items(field, obj, 2, "a pair of real numbers")?;
+    let mut poles = [0.0; 2];
+    for (slot, pole) in poles.iter_mut().zip(&items) {
+        *slot = real(field, pole)?;
     }
-
-    /// Feeds this field of `tuning` to a hasher (consistent with `==`).
-    fn hash<H: Hasher>(&self, tuning: &Tuning, state: &mut H) {
-        match self.kind {
-            Kind::Real(get, _) => hash_bits(get(tuning)).hash(state),
-            Kind::Count => tuning.paths_per_side.hash(state),
-            Kind::Flag(get, _) => get(tuning).hash(state),
-            Kind::Table => {
-                for p in &tuning.lateral_accel_threshold {
-                    hash_bits(p.speed_mps).hash(state);
-                    hash_bits(p.lateral_accel_mps2).hash(state);
-                }
-            }
-            Kind::Poles => {
-                for p in tuning.controller_poles_per_s {
-                    hash_bits(p).hash(state);
-                }
-            }
-        }
-    }
-
-    /// `repr` of this field's value.
-    fn repr(&self, tuning: &Tuning) -> String {
-        match self.kind {
-            Kind::Real(get, _) => float_repr(get(tuning)),
-            Kind::Count => tuning.paths_per_side.to_string(),
-            Kind::Flag(get, _) => if get(tuning) { "True" } else { "False" }.to_owned(),
-            Kind::Table => {
-                let pairs: Vec<String> = tuning
-                    .lateral_accel_threshold
-                    .iter()
-                    .map(|p| {
-                        format!(
-                            "({}, {})",
-                            float_repr(p.speed_mps),
-                            float_repr(p.lateral_accel_mps2)
-                        )
-                    })
-                    .collect();
-                format!("[{}]", pairs.join(", "))
-            }
-            Kind::Poles => {
-                let [a, b] = tuning.controller_poles_per_s;
-                format!("({}, {})", float_repr(a), float_repr(b))
-            }
-        }
-    }
+    Ok(poles)
 }
 
 /// Compile-time reminder: adding a field to [`Tuning`] breaks this
-/// destructuring until the field is also added to [`FIELDS`] (and a getter).
+/// destructuring until the field is also added to the `py_record!` declaration below.
 #[allow(dead_code)]
 fn all_fields_are_bound(t: &Tuning) {
     let Tuning {
@@ -301,22 +160,156 @@ fn all_fields_are_bound(t: &Tuning) {
     } = t;
 }
 
-/// Calibration of every block of the AES pipeline.
-///
-/// Every field is an optional keyword argument defaulting to
-/// `Tuning.standard()` (documented in the Rust docs of `Tuning::standard`).
-/// Instances are immutable; `replace(**changes)` returns a validated copy.
-#[pyclass(name = "Tuning", module = "aes._core", frozen, eq, hash)]
-#[derive(Clone, PartialEq)]
-pub struct PyTuning {
-    /// The validated core value.
-    pub inner: Tuning,
-}
+py_record! {
+    /// Calibration of every block of the AES pipeline.
+    ///
+    /// Every field is an optional keyword argument defaulting to
+    /// `Tuning.standard()` (documented in the Rust docs of `Tuning::standard`).
+    /// Instances are immutable; `replace(**changes)` returns a validated copy.
+    ///
+    /// Raises `TypeError` for an unknown keyword or a value of the wrong type,
+    /// `InputError` for a value out of range or inconsistent (the message
+    /// names the field).
+    #[pyclass(name = "Tuning", module = "aes._core", frozen)]
+    #[derive(Clone, PartialEq)]
+    pub struct PyTuning {
+        pub inner: Tuning,
+    }
+    name = "Tuning";
+    keywords(defaults = PyTuning::standard());
+    fields(s, py) {
+        /// Pre-braking duration t_pb = t1 − t0 in scenarios 1–3, s.
+        prebrake_time_s: f64 = s.inner.prebrake_time_s => real;
+        /// Whether the real-time step plans with pre-braking (scenarios 1–3) or
+        /// without (scenarios 4–6).
+        use_prebraking: bool = s.inner.use_prebraking => flag;
+        /// Largest heading ψ_max relative to the road during the manoeuvre, rad.
+        max_heading_rad: f64 = s.inner.max_heading_rad => real;
+        /// Largest curvature rate ρ̇_max, 1/(m·s).
+        max_curvature_rate_per_m_s: f64 = s.inner.max_curvature_rate_per_m_s => real;
+        /// Counter-steer ratio i_sb < 1: abs(ρ6) ≤ i_sb·abs(ρ2).
+        counter_steer_ratio: f64 = s.inner.counter_steer_ratio => real;
+        /// Paths per side n_tot (1…16).
+        paths_per_side: usize = s.inner.paths_per_side => paths_count;
+        /// Stabilisation phase t9 − t8, s.
+        stabilisation_time_s: f64 = s.inner.stabilisation_time_s => real;
+        /// Step of the pre-sampling (discrete Fresnel) integration, s.
+        presample_dt_s: f64 = s.inner.presample_dt_s => real;
+        /// Clearance kept between the body and the drivable-space edges, m.
+        lateral_margin_m: f64 = s.inner.lateral_margin_m => real;
+        /// Use the t4→t5 straight phase to carry the widest path to the edge.
+        extra_offset: bool = s.inner.extra_offset => flag;
+        /// Below this speed no evasive path is planned, m/s.
+        min_speed_mps: f64 = s.inner.min_speed_mps => real;
+        /// Speed-scheduled lateral-acceleration threshold: (speed_mps, lateral_accel_mps2) pairs, speeds strictly increasing; linear in between, constant outside.
+        lateral_accel_threshold: Vec<(f64, f64)> = threshold_pairs(&s.inner) => threshold_table;
+        /// Step of the coarse time grid of the collision check, s.
+        coarse_dt_s: f64 = s.inner.coarse_dt_s => real;
+        /// Step of the fine grid handed to the motion controller, s.
+        fine_dt_s: f64 = s.inner.fine_dt_s => real;
+        /// Extra margin around the ego body in the collision check, m.
+        safety_margin_m: f64 = s.inner.safety_margin_m => real;
+        /// Weight K_ay of the lateral-acceleration severity, s²/m.
+        cost_weight_lateral_accel: f64 = s.inner.cost_weight_lateral_accel => real;
+        /// Weight K_ax of the longitudinal-acceleration severity, s²/m.
+        cost_weight_longitudinal_accel: f64 = s.inner.cost_weight_longitudinal_accel => real;
+        /// Weight K_prox of the proximity cost, dimensionless.
+        cost_weight_proximity: f64 = s.inner.cost_weight_proximity => real;
+        /// Distance scale of the proximity cost, m.
+        proximity_reference_distance_m: f64 = s.inner.proximity_reference_distance_m => real;
+        /// TTE = tte_factor · (t8 − t0), dimensionless in (0, 1].
+        tte_factor: f64 = s.inner.tte_factor => real;
+        /// Trigger window t_margin, s.
+        trigger_margin_s: f64 = s.inner.trigger_margin_s => real;
+        /// Warning time t_warning, s.
+        warning_time_s: f64 = s.inner.warning_time_s => real;
+        /// Targets farther than this from the ego are out of range, m.
+        max_target_range_m: f64 = s.inner.max_target_range_m => real;
+        /// The two freely placed closed-loop poles (σ1, σ2), real and < 0, 1/s.
+        controller_poles_per_s: (f64, f64) = { let [a, b] = s.inner.controller_poles_per_s; (a, b) } => poles;
+        /// Front share i_f of the differential brake force (i_r = 1 − i_f).
+        brake_split_front: f64 = s.inner.brake_split_front => real;
+        /// Share of the virtual control effort given to differential braking in the combined mode, in [0, 1].
+        combined_brake_share: f64 = s.inner.combined_brake_share => real;
+    }
+    methods {
+        #[new]
+        #[pyo3(signature = (**fields), text_signature = None)]
+        #[gen_stub(skip)]
+        fn new(fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+            Self::with_keywords(&Tuning::standard(), fields)
+        }
 
-impl Hash for PyTuning {
-    fn hash<H: Hasher>(&self, state: &mut H) {
-        for field in &FIELDS {
-            field.hash(&self.inner, state);
+        /// The default calibration (``Tuning::standard()``, documented in Rust).
+        #[staticmethod]
+        fn standard() -> Self {
+            Self {
+                inner: Tuning::standard(),
+            }
+        }
+
+        #[pyo3(signature = (**changes))]
+        #[gen_stub(skip)]
+        fn replace(&self, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+            Self::with_keywords(&self.inner, changes)
+        }
+
+        /// Reads a tuning from a TOML file that names every field exactly once.
+        ///
+        /// The threshold table is written as ``[[lateral_accel_threshold]]``
+        /// entries with ``speed_mps`` and ``lateral_accel_mps2``.
+        #[staticmethod]
+        fn from_toml(
+            #[pyo3(from_py_with = path_arg)]
+            #[gen_stub(override_type(type_repr = "str | os.PathLike[str]", imports = ("os",)))]
+            path: PathBuf,
+        ) -> PyResult<Self> {
+            let tuning: Tuning = load_toml(&path)?;
+            tuning
+                .validate()
+                .map_err(|e| core_error_in(e, Some(&path)))?;
+            Ok(Self { inner: tuning })
+        }
+
+        /// Writes every field to a TOML file; ``from_toml`` reads it back exactly.
+        fn to_toml(
+            &self,
+            #[pyo3(from_py_with = path_arg)]
+            #[gen_stub(override_type(type_repr = "str | os.PathLike[str]", imports = ("os",)))]
+            path: PathBuf,
+        ) -> PyResult<()> {
+            save_toml(&path, "# aes tuning (SI units)", &self.inner)
+        }
+
+        #[gen_stub(skip)]
+        fn __eq__(
+            &self,
+            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
+        ) -> bool {
+            other.cast::<Self>().is_ok_and(|o| self == o.get())
+        }
+
+        fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
+            self.field_hash(py)
+        }
+
+        /// Pickle support: `Tuning.__new__(**self.to_dict())` rebuilds (and
+        /// re-validates) the value.
+        #[gen_stub(override_return_type(type_repr = "tuple[tuple[()], dict[str, typing.Any]]", imports = ("typing",)))]
+        fn __getnewargs_ex__<'py>(
+            &self,
+            py: Python<'py>,
+        ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+            Ok((PyTuple::empty(py), self.field_dict(py)?))
+        }
+
+        /// a_y,threshold(v), m/s²: linear in the table, constant beyond its ends.
+        #[pyo3(signature = (speed_mps))]
+        fn lateral_accel_threshold_at(
+            &self,
+            #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
+        ) -> f64 {
+            self.inner.lateral_accel_threshold_at(speed_mps)
         }
     }
 }
@@ -326,248 +319,21 @@ impl PyTuning {
     fn with_keywords(base: &Tuning, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let mut tuning = base.clone();
         for (name, value) in keyword_items(kwargs)? {
-            let Some(field) = FIELDS.iter().find(|f| f.name == name) else {
-                let valid: Vec<&str> = FIELDS.iter().map(|f| f.name).collect();
-                return Err(unexpected_keyword("Tuning", &name, &valid));
-            };
-            field.apply(&mut tuning, &value)?;
+            if !Self::set_field(&mut tuning, &name, &value)? {
+                return Err(unexpected_keyword("Tuning", &name, Self::KEYWORDS));
+            }
         }
         tuning.validate().map_err(core_error)?;
         Ok(Self { inner: tuning })
     }
 }
 
-#[pymethods]
-impl PyTuning {
-    #[new]
-    #[pyo3(signature = (**fields))]
-    fn new(fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        Self::with_keywords(&Tuning::standard(), fields)
-    }
-
-    /// The default calibration `Tuning::standard()`.
-    #[staticmethod]
-    fn standard() -> Self {
-        Self {
-            inner: Tuning::standard(),
-        }
-    }
-
-    /// A validated copy with the given fields changed.
-    #[pyo3(signature = (**changes))]
-    fn replace(&self, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        Self::with_keywords(&self.inner, changes)
-    }
-
-    /// Reads a tuning from a TOML file that names every field exactly once
-    /// (the threshold table as `[[lateral_accel_threshold]]` entries with
-    /// `speed_mps` and `lateral_accel_mps2`).
-    #[staticmethod]
-    fn from_toml(#[pyo3(from_py_with = path_arg)] path: PathBuf) -> PyResult<Self> {
-        let tuning: Tuning = load_toml(&path)?;
-        tuning
-            .validate()
-            .map_err(|e| core_error_in(e, Some(&path)))?;
-        Ok(Self { inner: tuning })
-    }
-
-    /// Writes the tuning to a TOML file (every field; `from_toml` reads it
-    /// back bit for bit).
-    fn to_toml(&self, #[pyo3(from_py_with = path_arg)] path: PathBuf) -> PyResult<()> {
-        save_toml(&path, "# aes tuning (SI units)", &self.inner)
-    }
-
-    /// The fields as a dict (`Tuning(**t.to_dict()) == t`).
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let dict = PyDict::new(py);
-        for field in &FIELDS {
-            dict.set_item(field.name, field.read(py, &self.inner)?)?;
-        }
-        Ok(dict)
-    }
-
-    /// Pickle support: `Tuning.__new__(**self.to_dict())` rebuilds (and
-    /// re-validates) the value.
-    fn __getnewargs_ex__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-        Ok((PyTuple::empty(py), self.to_dict(py)?))
-    }
-
-    fn __repr__(&self) -> String {
-        let body: Vec<String> = FIELDS
-            .iter()
-            .map(|f| format!("{}={}", f.name, f.repr(&self.inner)))
-            .collect();
-        format!("Tuning({})", body.join(", "))
-    }
-
-    /// The lateral-acceleration threshold a_y,threshold(v) at `speed_mps`,
-    /// m/s² (linear interpolation in the table, constant beyond its ends).
-    #[pyo3(signature = (speed_mps))]
-    fn lateral_accel_threshold_at(
-        &self,
-        #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
-    ) -> f64 {
-        self.inner.lateral_accel_threshold_at(speed_mps)
-    }
-
-    /// Pre-braking duration t_pb = t1 − t0 in scenarios 1–3, s.
-    #[getter]
-    fn prebrake_time_s(&self) -> f64 {
-        self.inner.prebrake_time_s
-    }
-
-    /// Whether the real-time step plans with pre-braking (scenarios 1–3) or
-    /// without (scenarios 4–6).
-    #[getter]
-    fn use_prebraking(&self) -> bool {
-        self.inner.use_prebraking
-    }
-
-    /// Largest heading ψ_max relative to the road during the manoeuvre, rad.
-    #[getter]
-    fn max_heading_rad(&self) -> f64 {
-        self.inner.max_heading_rad
-    }
-
-    /// Largest curvature rate ρ̇_max, 1/(m·s).
-    #[getter]
-    fn max_curvature_rate_per_m_s(&self) -> f64 {
-        self.inner.max_curvature_rate_per_m_s
-    }
-
-    /// Counter-steer ratio i_sb < 1: abs(ρ6) ≤ i_sb·abs(ρ2).
-    #[getter]
-    fn counter_steer_ratio(&self) -> f64 {
-        self.inner.counter_steer_ratio
-    }
-
-    /// Paths per side n_tot (1…16).
-    #[getter]
-    fn paths_per_side(&self) -> usize {
-        self.inner.paths_per_side
-    }
-
-    /// Stabilisation phase t9 − t8, s.
-    #[getter]
-    fn stabilisation_time_s(&self) -> f64 {
-        self.inner.stabilisation_time_s
-    }
-
-    /// Step of the pre-sampling (discrete Fresnel) integration, s.
-    #[getter]
-    fn presample_dt_s(&self) -> f64 {
-        self.inner.presample_dt_s
-    }
-
-    /// Clearance kept between the body and the drivable-space edges, m.
-    #[getter]
-    fn lateral_margin_m(&self) -> f64 {
-        self.inner.lateral_margin_m
-    }
-
-    /// Use the t4→t5 straight phase to carry the widest path to the edge.
-    #[getter]
-    fn extra_offset(&self) -> bool {
-        self.inner.extra_offset
-    }
-
-    /// Below this speed no evasive path is planned, m/s.
-    #[getter]
-    fn min_speed_mps(&self) -> f64 {
-        self.inner.min_speed_mps
-    }
-
-    /// Speed-scheduled lateral-acceleration threshold: (speed_mps, lateral_accel_mps2) pairs, speeds strictly increasing; linear in between, constant outside.
-    #[getter]
-    fn lateral_accel_threshold(&self) -> Vec<(f64, f64)> {
-        threshold_pairs(&self.inner)
-    }
-
-    /// Step of the coarse time grid of the collision check, s.
-    #[getter]
-    fn coarse_dt_s(&self) -> f64 {
-        self.inner.coarse_dt_s
-    }
-
-    /// Step of the fine grid handed to the motion controller, s.
-    #[getter]
-    fn fine_dt_s(&self) -> f64 {
-        self.inner.fine_dt_s
-    }
-
-    /// Extra margin around the ego body in the collision check, m.
-    #[getter]
-    fn safety_margin_m(&self) -> f64 {
-        self.inner.safety_margin_m
-    }
-
-    /// Weight K_ay of the lateral-acceleration severity, s²/m.
-    #[getter]
-    fn cost_weight_lateral_accel(&self) -> f64 {
-        self.inner.cost_weight_lateral_accel
-    }
-
-    /// Weight K_ax of the longitudinal-acceleration severity, s²/m.
-    #[getter]
-    fn cost_weight_longitudinal_accel(&self) -> f64 {
-        self.inner.cost_weight_longitudinal_accel
-    }
-
-    /// Weight K_prox of the proximity cost, dimensionless.
-    #[getter]
-    fn cost_weight_proximity(&self) -> f64 {
-        self.inner.cost_weight_proximity
-    }
-
-    /// Distance scale of the proximity cost, m.
-    #[getter]
-    fn proximity_reference_distance_m(&self) -> f64 {
-        self.inner.proximity_reference_distance_m
-    }
-
-    /// TTE = tte_factor · (t8 − t0), dimensionless in (0, 1].
-    #[getter]
-    fn tte_factor(&self) -> f64 {
-        self.inner.tte_factor
-    }
-
-    /// Trigger window t_margin, s.
-    #[getter]
-    fn trigger_margin_s(&self) -> f64 {
-        self.inner.trigger_margin_s
-    }
-
-    /// Warning time t_warning, s.
-    #[getter]
-    fn warning_time_s(&self) -> f64 {
-        self.inner.warning_time_s
-    }
-
-    /// Targets farther than this from the ego are out of range, m.
-    #[getter]
-    fn max_target_range_m(&self) -> f64 {
-        self.inner.max_target_range_m
-    }
-
-    /// The two freely placed closed-loop poles (σ1, σ2), real and < 0, 1/s.
-    #[getter]
-    fn controller_poles_per_s(&self) -> (f64, f64) {
-        let [a, b] = self.inner.controller_poles_per_s;
-        (a, b)
-    }
-
-    /// Front share i_f of the differential brake force (i_r = 1 − i_f).
-    #[getter]
-    fn brake_split_front(&self) -> f64 {
-        self.inner.brake_split_front
-    }
-
-    /// Share of the virtual control effort given to differential braking in the combined mode, in [0, 1].
-    #[getter]
-    fn combined_brake_share(&self) -> f64 {
-        self.inner.combined_brake_share
-    }
+/// The `tuning` argument: an `aes.Tuning` (already validated).
+///
+/// # Errors
+/// `TypeError` naming `tuning` for anything else.
+pub fn tuning_arg(obj: &Bound<'_, PyAny>) -> PyResult<Tuning> {
+    obj.cast::<PyTuning>()
+        .map(|t| t.get().inner.clone())
+        .map_err(|_| type_error("tuning", "an aes.Tuning", obj))
 }

@@ -1,0 +1,415 @@
+//! One declaration per value type: [`py_record!`] generates the whole
+//! attribute surface of a frozen pyclass from one list of fields.
+//!
+//! For each field (its doc comment, Python name, Rust return type, the
+//! expression that reads it, and optionally the converter that sets it) the
+//! macro emits
+//! - the `#[getter]`, with the doc text (so `help()`, the runtime
+//!   `__doc__` and the generated `.pyi` stub all show the same words);
+//! - its entry in `to_dict()` and, unless the field is declared under
+//!   `hidden`, in `__repr__` (Python's `repr` of each value: `None`, `'str'`,
+//!   `1e-05`, never Rust's `Some(…)`);
+//! - for fields with a converter (`=> convert`), the keyword handling of the
+//!   constructor and of `replace(**changes)` ([`Record::set_field`]), and the
+//!   `Keyword arguments` section of the class docstring;
+//! - the stub registration (`pyo3-stub-gen`), from which
+//!   `python/aes/_core.pyi` is generated (`src/bin/stub_gen.rs`).
+//!
+//! `derived` fields are read-only getters computed from the value; they are
+//! neither in `to_dict()` nor in `__repr__`. Methods that are not about the
+//! fields (the constructor, `from_toml`, `pose_at`, …) are written out in
+//! `methods { … }` and pasted into the same `#[pymethods]` block.
+//!
+//! Adding a field to a type is one more line in its declaration.
+
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+
+/// What the macro generates besides the pymethods, for the shared helpers.
+pub trait Record {
+    /// Python class name.
+    const NAME: &'static str;
+    /// Fields shown by `__repr__`.
+    const REPR_FIELDS: &'static [&'static str];
+}
+
+/// `Name(field=repr(value), ...)` for the `REPR_FIELDS` of `dict`.
+pub fn repr_of<R: Record>(dict: &Bound<'_, PyDict>) -> PyResult<String> {
+    let mut body = Vec::with_capacity(R::REPR_FIELDS.len());
+    for name in R::REPR_FIELDS {
+        let value = dict.get_item(name)?.map_or_else(
+            || Ok("None".to_owned()),
+            |v| v.repr().map(|r| r.to_string()),
+        )?;
+        body.push(format!("{name}={value}"));
+    }
+    Ok(format!("{}({})", R::NAME, body.join(", ")))
+}
+
+/// Python's hash of the values of `dict` as one tuple, with lists (the
+/// threshold table) turned into tuples.
+pub fn hash_values(dict: &Bound<'_, PyDict>) -> PyResult<isize> {
+    let py = dict.py();
+    let mut values = Vec::with_capacity(dict.len());
+    for value in dict.values().iter() {
+        values.push(hashable(&value)?);
+    }
+    PyTuple::new(py, values)?.hash()
+}
+
+/// `value`, or for a list a tuple of its (hashable) items.
+fn hashable<'py>(value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    match value.cast::<PyList>() {
+        Ok(list) => {
+            let items = list
+                .iter()
+                .map(|item| hashable(&item))
+                .collect::<PyResult<Vec<_>>>()?;
+            Ok(PyTuple::new(value.py(), items)?.into_any())
+        }
+        Err(_) => Ok(value.clone()),
+    }
+}
+
+/// Generates a frozen pyclass with its getters, `to_dict`, `__repr__` and
+/// keyword setters from one list of fields (module docs).
+///
+/// ```ignore
+/// py_record! {
+///     /// Class docs.
+///     #[pyclass(name = "Vehicle", module = "aes._core", frozen, eq, hash)]
+///     #[derive(Clone, PartialEq)]
+///     pub struct PyVehicle { pub inner: Vehicle }
+///     name = "Vehicle";
+///     signature = (required);          // or (defaults), or omitted
+///     fields(s, py) {
+///         /// Total mass m, kg.
+///         mass_kg: f64 = s.inner.mass_kg => real;
+///     }
+///     hidden(s, py) { }
+///     derived(s, py) {
+///         /// Wheelbase l = a + b, m.
+///         wheelbase_m: f64 = s.inner.wheelbase_m();
+///     }
+///     methods { /* #[new], ... */ }
+/// }
+/// ```
+macro_rules! py_record {
+    (
+        $(#[$cattr:meta])*
+        pub struct $ty:ident { $(pub $sfield:ident : $sty:ty),* $(,)? }
+        name = $pyname:literal;
+        $(keywords($kwmode:ident $(= $kwdefault:expr)?);)?
+        $(replace = $replace:ident;)?
+        fields($s:ident, $py:ident) {
+            $(
+                $(#[doc = $doc:literal])*
+                $(#[stub = $stub:literal])?
+                $name:ident : $fty:ty = $get:expr $(=> $set:path)?;
+            )*
+        }
+        $(hidden {
+            $(
+                $(#[doc = $hdoc:literal])*
+                $(#[stub = $hstub:literal])?
+                $hname:ident : $hty:ty = $hget:expr;
+            )*
+        })?
+        $(derived {
+            $(
+                $(#[doc = $ddoc:literal])*
+                $(#[stub = $dstub:literal])?
+                $dname:ident : $dty:ty = $dget:expr;
+            )*
+        })?
+        methods { $($methods:tt)* }
+    ) => {
+        $crate::record::py_record!(@struct
+            [$($kwmode $(= $kwdefault)?)?] $pyname $s $py
+            { $(#[$cattr])* pub struct $ty { $(pub $sfield : $sty),* } }
+            $( [$name $fty [$get] [$($set)?] [$($doc)*]] )*
+        );
+
+        $crate::record::py_record!(@replace_stub [$($replace)?] $ty
+            $( [$name $fty [$($stub)?]] )*
+            $($( [$hname $hty [$($hstub)?]] )*)?
+        );
+
+        impl $crate::record::Record for $ty {
+            const NAME: &'static str = $pyname;
+            const REPR_FIELDS: &'static [&'static str] = &[$(stringify!($name)),*];
+        }
+
+        impl $ty {
+            /// The fields as a dict (also the keywords that rebuild the value).
+            fn field_dict<'py>(&self, $py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+                let $s = self;
+                let dict = pyo3::types::PyDict::new($py);
+                $( dict.set_item(stringify!($name), { let v: $fty = $get; v })?; )*
+                $($( dict.set_item(stringify!($hname), { let v: $hty = $hget; v })?; )*)?
+                Ok(dict)
+            }
+
+            /// Python's hash of the field values (lists as tuples), consistent
+            /// with `==` (`-0.0` and `0.0` hash alike).
+            #[allow(dead_code)]
+            fn field_hash(&self, py: Python<'_>) -> PyResult<isize> {
+                $crate::record::hash_values(&self.field_dict(py)?)
+            }
+
+            /// Sets the field `name` of `inner` from a Python value; `false`
+            /// when `name` is no settable field.
+            #[allow(dead_code, unused_variables)]
+            fn set_field(
+                inner: &mut $crate::record::py_record!(@inner $($sty),*),
+                name: &str,
+                obj: &Bound<'_, PyAny>,
+            ) -> PyResult<bool> {
+                $($(
+                    if name == stringify!($name) {
+                        inner.$name = $set(stringify!($name), obj)?;
+                        return Ok(true);
+                    }
+                )?)*
+                Ok(false)
+            }
+
+            /// The settable field names, in declaration order.
+            #[allow(dead_code)]
+            const KEYWORDS: &'static [&'static str] = &[$($(
+                $crate::record::py_record!(@name $name $set),
+            )?)*];
+        }
+
+        #[pyo3_stub_gen::derive::gen_stub_pymethods]
+        #[pymethods]
+        impl $ty {
+            $(
+                $(#[doc = $doc])*
+                #[getter]
+                $(#[gen_stub(override_return_type(type_repr = $stub, imports = ("typing", "numpy", "numpy.typing")))])?
+                #[allow(unused_variables)]
+                fn $name(&self, $py: Python<'_>) -> PyResult<$fty> {
+                    let $s = self;
+                    Ok($get)
+                }
+            )*
+            $($(
+                $(#[doc = $hdoc])*
+                #[getter]
+                $(#[gen_stub(override_return_type(type_repr = $hstub, imports = ("typing", "numpy", "numpy.typing")))])?
+                #[allow(unused_variables)]
+                fn $hname(&self, $py: Python<'_>) -> PyResult<$hty> {
+                    let $s = self;
+                    Ok($hget)
+                }
+            )*)?
+            $($(
+                $(#[doc = $ddoc])*
+                #[getter]
+                $(#[gen_stub(override_return_type(type_repr = $dstub, imports = ("typing", "numpy", "numpy.typing")))])?
+                #[allow(unused_variables)]
+                fn $dname(&self, $py: Python<'_>) -> PyResult<$dty> {
+                    let $s = self;
+                    Ok($dget)
+                }
+            )*)?
+
+            /// The fields as a dict.
+            #[gen_stub(override_return_type(type_repr = "dict[str, typing.Any]", imports = ("typing",)))]
+            #[allow(clippy::wrong_self_convention)]
+            fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+                self.field_dict(py)
+            }
+
+            fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                $crate::record::repr_of::<Self>(&self.field_dict(py)?)
+            }
+
+            $($methods)*
+        }
+    };
+
+    (@inner $first:ty $(, $rest:ty)*) => { $first };
+    (@name $name:ident $set:path) => { stringify!($name) };
+
+    // The struct: without keyword constructor, as written; with one, its
+    // docstring starts with the signature (`help()` and `inspect.signature`
+    // read it) and ends with the keyword list, and the stubs of `__new__` and
+    // `replace` list one keyword per field.
+    (@struct [] $pyname:literal $s:ident $py:ident { $($item:tt)* } $($fields:tt)*) => {
+        #[pyo3_stub_gen::derive::gen_stub_pyclass]
+        $($item)*
+    };
+    (@struct [$kwmode:ident $(= $kwdefault:expr)?] $pyname:literal $s:ident $py:ident
+        { $(#[$cattr:meta])* pub struct $ty:ident { $($body:tt)* } }
+        $( [$name:ident $fty:ty [$get:expr] [$($set:path)?] [$($doc:literal)*]] )*
+    ) => {
+        #[pyo3_stub_gen::derive::gen_stub_pyclass]
+        #[doc = concat!(
+            $pyname, "(*, ",
+            $($crate::record::py_record!(@sig $kwmode $name $($set)?),)*
+            ")\n--\n"
+        )]
+        $(#[$cattr])*
+        #[doc = ""]
+        #[doc = $crate::record::py_record!(@kwhead $kwmode)]
+        $(#[doc = $crate::record::py_record!(@kwline $name [$($doc)*] $($set)?)])*
+        pub struct $ty { $($body)* }
+
+        $crate::record::py_record!(@stubs $ty $kwmode [$($kwdefault)?] $s $py
+            $( [$name $fty [$get] $($set)?] )*);
+    };
+    (@sig $kwmode:ident $name:ident) => { "" };
+    (@sig required $name:ident $set:path) => { concat!(stringify!($name), ", ") };
+    (@sig defaults $name:ident $set:path) => { concat!(stringify!($name), "=..., ") };
+    (@kwhead required) => { "Every field is a required keyword argument:" };
+    (@kwhead defaults) => {
+        "Every field is an optional keyword argument (default: the standard value):"
+    };
+    (@kwline $name:ident [$($doc:literal)*]) => { "" };
+    (@kwline $name:ident [$($doc:literal)*] $set:path) => {
+        concat!("- ``", stringify!($name), "``:", $($doc),*)
+    };
+
+    // Stubs of `__new__(**fields)` and `replace(**changes)` with one keyword
+    // per settable field (the runtime takes `**kwargs` to name the argument
+    // in every error message itself).
+    (@stubs $ty:ident $kwmode:ident $kwdefault:tt $s:ident $py:ident
+        $( [$name:ident $fty:ty [$get:expr] $($set:path)?] )*) => {
+        pyo3_stub_gen::inventory::submit! {
+            pyo3_stub_gen::type_info::PyMethodsInfo {
+                struct_id: std::any::TypeId::of::<$ty>,
+                attrs: &[],
+                getters: &[],
+                setters: &[],
+                methods: &[
+                    pyo3_stub_gen::type_info::MethodInfo {
+                        name: "__new__",
+                        parameters: &[$($(
+                            pyo3_stub_gen::type_info::ParameterInfo {
+                                name: $crate::record::py_record!(@name $name $set),
+                                kind: pyo3_stub_gen::type_info::ParameterKind::KeywordOnly,
+                                type_info: <$fty as pyo3_stub_gen::PyStubType>::type_input,
+                                default: $crate::record::py_record!(
+                                    @default $kwmode $kwdefault $s $py [$fty] [$get]
+                                ),
+                            },
+                        )?)*],
+                        r#return: <$ty as pyo3_stub_gen::PyStubType>::type_output,
+                        doc: "",
+                        r#type: pyo3_stub_gen::type_info::MethodType::New,
+                        is_async: false,
+                        deprecated: None,
+                        type_ignored: None,
+                        is_overload: false,
+                    },
+                    pyo3_stub_gen::type_info::MethodInfo {
+                        name: "replace",
+                        parameters: &[$($(
+                            pyo3_stub_gen::type_info::ParameterInfo {
+                                name: $crate::record::py_record!(@name $name $set),
+                                kind: pyo3_stub_gen::type_info::ParameterKind::KeywordOnly,
+                                type_info: <$fty as pyo3_stub_gen::PyStubType>::type_input,
+                                default: $crate::record::py_record!(@ellipsis),
+                            },
+                        )?)*],
+                        r#return: <$ty as pyo3_stub_gen::PyStubType>::type_output,
+                        doc: "A validated copy with the given fields changed.",
+                        r#type: pyo3_stub_gen::type_info::MethodType::Instance,
+                        is_async: false,
+                        deprecated: None,
+                        type_ignored: None,
+                        is_overload: false,
+                    },
+                ],
+                file: file!(),
+                line: line!(),
+                column: column!(),
+            }
+        }
+    };
+    // `replace(**changes)` of a class whose constructor has an explicit
+    // signature: the stub lists every field as an optional keyword.
+    (@replace_stub [] $($rest:tt)*) => {};
+    (@replace_stub [all_fields] $ty:ident $( [$name:ident $fty:ty [$($stub:literal)?]] )*) => {
+        pyo3_stub_gen::inventory::submit! {
+            pyo3_stub_gen::type_info::PyMethodsInfo {
+                struct_id: std::any::TypeId::of::<$ty>,
+                attrs: &[],
+                getters: &[],
+                setters: &[],
+                methods: &[pyo3_stub_gen::type_info::MethodInfo {
+                    name: "replace",
+                    parameters: &[$(
+                        pyo3_stub_gen::type_info::ParameterInfo {
+                            name: stringify!($name),
+                            kind: pyo3_stub_gen::type_info::ParameterKind::KeywordOnly,
+                            type_info: $crate::record::py_record!(@type_info [$($stub)?] $fty),
+                            default: $crate::record::py_record!(@ellipsis),
+                        },
+                    )*],
+                    r#return: <$ty as pyo3_stub_gen::PyStubType>::type_output,
+                    doc: "A validated copy with the given fields changed (the constructor's keywords).",
+                    r#type: pyo3_stub_gen::type_info::MethodType::Instance,
+                    is_async: false,
+                    deprecated: None,
+                    type_ignored: None,
+                    is_overload: false,
+                }],
+                file: file!(),
+                line: line!(),
+                column: column!(),
+            }
+        }
+    };
+    (@type_info [] $fty:ty) => { <$fty as pyo3_stub_gen::PyStubType>::type_input };
+    (@type_info [$stub:literal] $fty:ty) => {{
+        fn type_info() -> pyo3_stub_gen::TypeInfo {
+            pyo3_stub_gen::TypeInfo {
+                name: $stub.to_owned(),
+                source_module: None,
+                import: ["typing", "numpy", "numpy.typing"]
+                    .into_iter()
+                    .map(Into::into)
+                    .collect(),
+                type_refs: Default::default(),
+            }
+        }
+        type_info
+    }};
+    (@default required [] $s:ident $py:ident [$fty:ty] [$get:expr]) => {
+        pyo3_stub_gen::type_info::ParameterDefault::None
+    };
+    (@default defaults [$kwdefault:expr] $s:ident $py:ident [$fty:ty] [$get:expr]) => {
+        pyo3_stub_gen::type_info::ParameterDefault::Expr {
+            value: {
+                fn value() -> String {
+                    Python::attach(|$py| {
+                        let $s = &$kwdefault;
+                        let v: $fty = $get;
+                        v.into_pyobject($py)
+                            .map_err(Into::<PyErr>::into)
+                            .and_then(|v| v.repr().map(|r| r.to_string()))
+                            .unwrap_or_else(|_| "...".to_owned())
+                    })
+                }
+                value
+            },
+            source_module: None,
+        }
+    };
+    (@ellipsis) => {
+        pyo3_stub_gen::type_info::ParameterDefault::Expr {
+            value: {
+                fn value() -> String {
+                    "...".to_owned()
+                }
+                value
+            },
+            source_module: None,
+        }
+    };
+}
+
+pub(crate) use py_record;
