@@ -33,6 +33,35 @@ pyo3_stub_gen::create_exception!(
      TOML file involved, or None)."
 );
 
+// The instance attributes of `InputError` in the stub.
+pyo3_stub_gen::inventory::submit! {
+    pyo3_stub_gen::type_info::PyMethodsInfo {
+        struct_id: std::any::TypeId::of::<InputError>,
+        attrs: &[
+            pyo3_stub_gen::type_info::MemberInfo {
+                name: "field",
+                r#type: <String as pyo3_stub_gen::PyStubType>::type_output,
+                doc: "The offending argument or field, as the Python keyword spells it.",
+                default: None,
+                deprecated: None,
+            },
+            pyo3_stub_gen::type_info::MemberInfo {
+                name: "path",
+                r#type: <Option<String> as pyo3_stub_gen::PyStubType>::type_output,
+                doc: "The TOML file involved, or None.",
+                default: None,
+                deprecated: None,
+            },
+        ],
+        getters: &[],
+        setters: &[],
+        methods: &[],
+        file: file!(),
+        line: line!(),
+        column: column!(),
+    }
+}
+
 /// An [`InputError`] with message `"{field}: {message}"` (plus the file, when
 /// `path` is given) and the `field`/`path` attributes set.
 pub fn input_error(field: &str, message: &str, path: Option<&Path>) -> PyErr {

@@ -39,6 +39,15 @@ mod trigger;
 mod tuning;
 mod vehicle;
 
+pyo3_stub_gen::module_doc!(
+    "aes._core",
+    "The compiled core of aes (PyO3 bindings of the Rust crate ``aes-core``).\n\n\
+     SI units with the unit in every name; ISO 8855 axes (x forward, y left, z up,\n\
+     positive yaw to the left). Refused inputs raise :class:`InputError` (a\n\
+     ``ValueError``) whose message starts with the field name; wrong types raise\n\
+     ``TypeError`` naming the argument.\n\n\
+     This stub is generated: ``cargo run -p aes-py --bin stub_gen``."
+);
 pyo3_stub_gen::module_variable!("aes._core", "__version__", &str);
 pyo3_stub_gen::export_verbatim!("aes._core", "__version__");
 
