@@ -38,6 +38,7 @@ mod target;
 mod trigger;
 mod tuning;
 mod vehicle;
+mod words;
 
 pyo3_stub_gen::module_doc!(
     "aes._core",
