@@ -26,7 +26,9 @@ __all__ = [
     "Path",
     "PathEvaluation",
     "PathSamples",
+    "Scenario",
     "ScenarioCapability",
+    "SimulationRun",
     "StageCounts",
     "StepOutput",
     "Target",
@@ -41,6 +43,8 @@ __all__ = [
     "obb_distance",
     "obb_intersects",
     "plan_paths",
+    "run_scenario",
+    "scenario_catalog",
     "select_path",
     "trigger_decision",
     "wheel_force_limits",
@@ -595,6 +599,149 @@ class PathSamples:
     def __repr__(self) -> builtins.str: ...
 
 @typing.final
+class Scenario:
+    r"""
+    A closed-loop scenario (paper §V): road, ego, driver, sensor, plant,
+    targets, static obstacles, control mode and timing, parsed strictly
+    and validated (``docs/scenarios.md``). Immutable.
+    
+    Raises:
+        InputError: a missing field, a value of the wrong type (``"20 km/h"``
+            for ``ego.speed_mps``), an unknown field or a value out of range;
+            ``field`` is the dotted path as the TOML spells it and ``path``
+            the file.
+    """
+    @property
+    def name(self) -> builtins.str:
+        r"""
+        Scenario name (the catalog key for catalog scenarios).
+        """
+    @property
+    def description(self) -> builtins.str:
+        r"""
+        One-line description.
+        """
+    @property
+    def duration_s(self) -> builtins.float:
+        r"""
+        Simulated duration, s.
+        """
+    @property
+    def mode(self) -> typing.Literal['steering', 'braking', 'combined']:
+        r"""
+        How the AES may actuate: `"steering"`, `"braking"` or `"combined"`.
+        """
+    @property
+    def controller_rate_hz(self) -> builtins.float:
+        r"""
+        Controller (AES) cycle rate, Hz.
+        """
+    @property
+    def plant_rate_hz(self) -> builtins.float:
+        r"""
+        Plant integration rate, Hz.
+        """
+    @property
+    def stop_on_collision(self) -> builtins.bool:
+        r"""
+        Whether the run ends at the first contact.
+        """
+    @property
+    def ego_speed_mps(self) -> builtins.float:
+        r"""
+        Initial ego speed, m/s.
+        """
+    @property
+    def vehicle(self) -> Vehicle:
+        r"""
+        The ego vehicle.
+        """
+    @property
+    def tuning(self) -> Tuning:
+        r"""
+        The AES calibration.
+        """
+    @property
+    def target_labels(self) -> builtins.list[builtins.str]:
+        r"""
+        Labels of the moving targets, in file order (`target<i>.*` channels).
+        """
+    @property
+    def targets(self) -> builtins.list[builtins.dict[builtins.str, typing.Any]]:
+        r"""
+        The moving targets in file order (channels `target<i>.*`): dicts
+        with `label`, `kind`, the size (`length_m` along its heading,
+        `width_m`; kind defaults filled in) and the initial road position
+        (`s_m`, `d_m`, `heading_rad` relative to the road), `speed_mps`.
+        """
+    @property
+    def obstacles(self) -> builtins.list[builtins.dict[builtins.str, typing.Any]]:
+        r"""
+        The static obstacles: dicts with `label`, road position `s_m`, `d_m`,
+        `heading_rad` (relative to the road), `length_m`, `width_m`,
+        `occludes`.
+        """
+    @property
+    def road(self) -> builtins.dict[builtins.str, builtins.float]:
+        r"""
+        The road: `left_edge_m`, `right_edge_m` (lateral offsets d of the
+        edges from the reference line, m), `lane_width_m`,
+        `curvature_per_m`, `friction_coefficient`.
+        """
+    @property
+    def path(self) -> typing.Optional[builtins.str]:
+        r"""
+        The file the scenario was read from; None for a catalog scenario or
+        a string.
+        """
+    @property
+    def source(self) -> builtins.str:
+        r"""
+        The name errors and runs refer to: the path, `scenarios/<name>.toml`
+        for the catalog, or the `file` given to `from_toml_str`.
+        """
+    @property
+    def toml(self) -> builtins.str:
+        r"""
+        The TOML document that gives this scenario.
+        """
+    @staticmethod
+    def from_openscenario(path: str | os.PathLike[str], parameters: collections.abc.Mapping[str, object] | None = None) -> Scenario:
+        r"""
+        Imports an ASAM OpenSCENARIO XML base scenario (``docs/ncap.md``);
+        ``parameters`` replace its declared values. Refusals raise
+        ``aes.openscenario.OpenScenarioError`` (a ValueError) naming the
+        file, line and element or parameter. (Defined by the ``aes``
+        package, in Python.)
+        """
+    @staticmethod
+    def from_catalog(name: typing.Any) -> Scenario:
+        r"""
+        A built-in scenario (see :func:`scenario_catalog`); an unknown name
+        raises InputError (field ``scenario``) listing the names.
+        """
+    @staticmethod
+    def from_toml(path: str | os.PathLike[str]) -> Scenario:
+        r"""
+        Reads a scenario file (OSError when it cannot be read).
+        """
+    @staticmethod
+    def from_toml_str(text: typing.Any, *, file: builtins.str = '<string>') -> Scenario:
+        r"""
+        Parses a scenario document; ``file`` names it in errors.
+        """
+    def with_mode(self, mode: typing.Literal['steering', 'braking', 'combined']) -> Scenario:
+        r"""
+        The same scenario with another control mode; its ``toml`` has the
+        top-level ``control_mode`` replaced (comments kept).
+        """
+    def to_dict(self) -> builtins.dict[builtins.str, typing.Any]:
+        r"""
+        Every resolved field (defaults filled in) as nested dicts/lists.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
 class ScenarioCapability:
     r"""
     The capability of one scenario of the paper's Table I.
@@ -664,6 +811,50 @@ class ScenarioCapability:
     def to_dict(self) -> dict[str, typing.Any]:
         r"""
         The fields as a dict.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class SimulationRun:
+    r"""
+    One finished closed-loop run (see :func:`run_scenario`).
+    """
+    STATE_NAMES: tuple[typing.Literal['off', 'standby', 'monitoring', 'warning', 'in_regulation', 'aborted'], ...]
+    r"""
+    The AES state words in code order: the `status.aes.state` channel
+    holds the index into this tuple (`aes_core::vocab`, `AesState::NAMES`).
+    """
+    @property
+    def controller(self) -> typing.Literal['aes', 'aeb', 'none']:
+        r"""
+        `"aes"`, `"aeb"` or `"none"`.
+        """
+    @property
+    def columns(self) -> builtins.list[builtins.str]:
+        r"""
+        Channel names in order of appearance (units in the names).
+        """
+    @property
+    def series(self) -> builtins.dict[builtins.str, numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        A new dict channel name → read-only float64 array (one value per
+        controller cycle plus the final state; NaN where a channel has no
+        value).
+        """
+    @property
+    def summary(self) -> builtins.dict[builtins.str, typing.Any]:
+        r"""
+        A copy of the summary dict (see `aes-sim`'s `Summary`).
+        """
+    @property
+    def plans(self) -> builtins.list[builtins.dict[builtins.str, typing.Any]]:
+        r"""
+        A new list of the path sets the AES acted on, one dict per event
+        (`kind` "trigger", "replan" or "abort"); empty for other controllers.
+        """
+    def __len__(self) -> builtins.int:
+        r"""
+        Number of rows of every channel.
         """
     def __repr__(self) -> builtins.str: ...
 
@@ -1492,6 +1683,17 @@ def plan_paths(vehicle: Vehicle, tuning: Tuning, *, speed_mps: builtins.float, l
         InputError: an argument that is non-finite, out of range or
             inconsistent (named).
         TypeError: an argument of the wrong type (named).
+    """
+
+def run_scenario(scenario: Scenario, *, controller: typing.Literal['aes', 'aeb', 'none'] = "aes") -> SimulationRun:
+    r"""
+    Runs ``scenario`` to its end (GIL released) with the AES, the AEB-only
+    baseline or no intervention. Deterministic: same scenario, same bits.
+    """
+
+def scenario_catalog() -> builtins.list[tuple[builtins.str, builtins.str]]:
+    r"""
+    ``[(name, description)]`` of the built-in scenarios, in catalog order.
     """
 
 def select_path(evaluations: collections.abc.Iterable[PathEvaluation]) -> typing.Optional[builtins.int]:

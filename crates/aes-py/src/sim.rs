@@ -113,7 +113,14 @@ fn io_error(path: &FsPath, err: &io::Error) -> PyErr {
 
 /// A closed-loop scenario (paper §V): road, ego, driver, sensor, plant,
 /// targets, static obstacles, control mode and timing, parsed strictly
-/// and validated (`docs/scenarios.md`).
+/// and validated (``docs/scenarios.md``). Immutable.
+///
+/// Raises:
+///     InputError: a missing field, a value of the wrong type (``"20 km/h"``
+///         for ``ego.speed_mps``), an unknown field or a value out of range;
+///         ``field`` is the dotted path as the TOML spells it and ``path``
+///         the file.
+#[pyo3_stub_gen::derive::gen_stub_pyclass]
 #[pyclass(name = "Scenario", module = "aes._core", frozen)]
 #[derive(Clone)]
 pub struct PyScenario {
@@ -139,9 +146,31 @@ impl PyScenario {
     }
 }
 
+// `Scenario.from_openscenario` is defined by the Python package
+// (`aes.openscenario`, set on the class when `aes` is imported); its stub
+// lives here with the class.
+pyo3_stub_gen::inventory::submit! {
+    pyo3_stub_gen::derive::gen_methods_from_python! {
+        r#"
+        import collections.abc
+        import os
+        class PyScenario:
+            @staticmethod
+            def from_openscenario(path: str | os.PathLike[str], parameters: collections.abc.Mapping[str, object] | None = None) -> Scenario:
+                """Imports an ASAM OpenSCENARIO XML base scenario (``docs/ncap.md``);
+                ``parameters`` replace its declared values. Refusals raise
+                ``aes.openscenario.OpenScenarioError`` (a ValueError) naming the
+                file, line and element or parameter. (Defined by the ``aes``
+                package, in Python.)"""
+        "#
+    }
+}
+
+#[pyo3_stub_gen::derive::gen_stub_pymethods]
 #[pymethods]
 impl PyScenario {
-    /// A scenario of the built-in catalog (`scenario_catalog()`).
+    /// A built-in scenario (see :func:`scenario_catalog`); an unknown name
+    /// raises InputError (field ``scenario``) listing the names.
     #[staticmethod]
     fn from_catalog(name: &Bound<'_, PyAny>) -> PyResult<Self> {
         let name = name
@@ -153,14 +182,18 @@ impl PyScenario {
         Self::parse(text, &format!("scenarios/{name}.toml"), false)
     }
 
-    /// Reads a scenario file; errors name the file and the field.
+    /// Reads a scenario file (OSError when it cannot be read).
     #[staticmethod]
-    fn from_toml(#[pyo3(from_py_with = path_arg)] path: PathBuf) -> PyResult<Self> {
+    fn from_toml(
+        #[pyo3(from_py_with = path_arg)]
+        #[gen_stub(override_type(type_repr = "str | os.PathLike[str]", imports = ("os",)))]
+        path: PathBuf,
+    ) -> PyResult<Self> {
         let text = fs::read_to_string(&path).map_err(|e| io_error(&path, &e))?;
         Self::parse(&text, &path.display().to_string(), true)
     }
 
-    /// Parses a scenario document; `file` names it in errors.
+    /// Parses a scenario document; ``file`` names it in errors.
     #[staticmethod]
     #[pyo3(signature = (text, *, file = "<string>"))]
     fn from_toml_str(text: &Bound<'_, PyAny>, file: &str) -> PyResult<Self> {
@@ -172,10 +205,14 @@ impl PyScenario {
         Self::parse(&text, file, false)
     }
 
-    /// The same scenario with another control mode (`"steering"`,
-    /// `"braking"` or `"combined"`); its `toml` has `control_mode` replaced
-    /// (`aes_sim::scenario::toml_with_control_mode`, comments kept).
-    fn with_mode(&self, #[pyo3(from_py_with = mode_arg)] mode: ControlMode) -> Self {
+    /// The same scenario with another control mode; its ``toml`` has the
+    /// top-level ``control_mode`` replaced (comments kept).
+    fn with_mode(
+        &self,
+        #[pyo3(from_py_with = mode_arg)]
+        #[gen_stub(override_type(type_repr = "typing.Literal['steering', 'braking', 'combined']", imports = ("typing",)))]
+        mode: ControlMode,
+    ) -> Self {
         Self {
             inner: self.inner.with_mode(mode),
             toml: toml_with_control_mode(&self.toml, mode),
@@ -204,6 +241,7 @@ impl PyScenario {
 
     /// How the AES may actuate: `"steering"`, `"braking"` or `"combined"`.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "typing.Literal['steering', 'braking', 'combined']", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn mode(&self) -> &'static str {
         self.inner.control_mode.as_str()
     }
@@ -259,6 +297,7 @@ impl PyScenario {
     /// `width_m`; kind defaults filled in) and the initial road position
     /// (`s_m`, `d_m`, `heading_rad` relative to the road), `speed_mps`.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.list[builtins.dict[builtins.str, typing.Any]]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn targets<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let list = PyList::empty(py);
         for t in &self.inner.targets {
@@ -281,6 +320,7 @@ impl PyScenario {
     /// `heading_rad` (relative to the road), `length_m`, `width_m`,
     /// `occludes`.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.list[builtins.dict[builtins.str, typing.Any]]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn obstacles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let list = PyList::empty(py);
         for o in &self.inner.obstacles {
@@ -301,6 +341,7 @@ impl PyScenario {
     /// edges from the reference line, m), `lane_width_m`,
     /// `curvature_per_m`, `friction_coefficient`.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, builtins.float]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn road<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let r = &self.inner.road;
         let d = PyDict::new(py);
@@ -332,8 +373,8 @@ impl PyScenario {
         &self.toml
     }
 
-    /// Every resolved field (defaults filled in, the vehicle and tuning in
-    /// full) as nested dicts and lists, keys as in the scenario format.
+    /// Every resolved field (defaults filled in) as nested dicts/lists.
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, typing.Any]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let value = toml::Value::try_from(&self.inner)
             .map_err(|e| input_error("scenario", &e.to_string(), None))?;
@@ -376,7 +417,8 @@ fn toml_to_py<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, 
     })
 }
 
-/// `[(name, description)]` of the built-in scenarios, in catalog order.
+/// ``[(name, description)]`` of the built-in scenarios, in catalog order.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 pub fn scenario_catalog() -> PyResult<Vec<(String, String)>> {
     catalog::catalog()
@@ -391,8 +433,8 @@ pub fn scenario_catalog() -> PyResult<Vec<(String, String)>> {
 
 // ------------------------------------------------------------------- runs
 
-/// One finished closed-loop run: every logged channel, the summary and —
-/// for the AES — the path sets of the trigger and of every replan.
+/// One finished closed-loop run (see :func:`run_scenario`).
+#[pyo3_stub_gen::derive::gen_stub_pyclass]
 #[pyclass(name = "SimulationRun", module = "aes._core", frozen)]
 pub struct PySimulationRun {
     controller: String,
@@ -403,18 +445,21 @@ pub struct PySimulationRun {
     rows: usize,
 }
 
+#[pyo3_stub_gen::derive::gen_stub_pymethods]
 #[pymethods]
 impl PySimulationRun {
     /// The AES state words in code order: the `status.aes.state` channel
     /// holds the index into this tuple (`aes_core::vocab`, `AesState::NAMES`).
     #[classattr]
     #[pyo3(name = "STATE_NAMES")]
+    #[gen_stub(override_return_type(type_repr = "tuple[typing.Literal['off', 'standby', 'monitoring', 'warning', 'in_regulation', 'aborted'], ...]", imports = ("typing",)))]
     fn state_names(py: Python<'_>) -> PyResult<Py<PyTuple>> {
         Ok(PyTuple::new(py, AesState::NAMES)?.unbind())
     }
 
     /// `"aes"`, `"aeb"` or `"none"`.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "typing.Literal['aes', 'aeb', 'none']", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn controller(&self) -> &str {
         &self.controller
     }
@@ -429,6 +474,7 @@ impl PySimulationRun {
     /// controller cycle plus the final state; NaN where a channel has no
     /// value).
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, numpy.typing.NDArray[numpy.float64]]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn series<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
         for (name, array) in self.columns.iter().zip(&self.arrays) {
@@ -439,6 +485,7 @@ impl PySimulationRun {
 
     /// A copy of the summary dict (see `aes-sim`'s `Summary`).
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, typing.Any]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         self.summary.bind(py).copy()
     }
@@ -446,6 +493,7 @@ impl PySimulationRun {
     /// A new list of the path sets the AES acted on, one dict per event
     /// (`kind` "trigger", "replan" or "abort"); empty for other controllers.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.list[builtins.dict[builtins.str, typing.Any]]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn plans<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let list = PyList::empty(py);
         for item in self.plans.bind(py).iter() {
@@ -589,14 +637,17 @@ fn scenario_arg(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
         .map_err(|_| type_error("scenario", "an aes.Scenario", obj))
 }
 
-/// Runs `scenario` to its end (the GIL released) with the AES (its mode is
-/// the scenario's), the AEB-only baseline (`[aeb]` of the scenario) or no
-/// intervention. Deterministic: the same scenario gives the same bits.
+/// Runs ``scenario`` to its end (GIL released) with the AES, the AEB-only
+/// baseline or no intervention. Deterministic: same scenario, same bits.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (scenario, *, controller = "aes"))]
 pub fn run_scenario(
     py: Python<'_>,
-    #[pyo3(from_py_with = scenario_arg)] scenario: Scenario,
+    #[pyo3(from_py_with = scenario_arg)]
+    #[gen_stub(override_type(type_repr = "Scenario", imports = ()))]
+    scenario: Scenario,
+    #[gen_stub(override_type(type_repr = "typing.Literal['aes', 'aeb', 'none']", imports = ("typing",)))]
     controller: &str,
 ) -> PyResult<PySimulationRun> {
     let controller = controller_arg(controller)?;
