@@ -98,8 +98,11 @@ def test_stub_docstrings_are_the_runtime_docstrings():
         for item in node.body:
             if not isinstance(item, ast.FunctionDef) or item.name.startswith("__"):
                 continue
+            attribute = getattr(cls, item.name)
+            if inspect.isfunction(attribute):  # defined by the Python layer (its own docstring)
+                continue
             stub_doc = ast.get_docstring(item)
-            runtime = inspect.getdoc(getattr(cls, item.name))
+            runtime = inspect.getdoc(attribute)
             if stub_doc is None or item.name == "replace":  # replace's stub is generated per field
                 continue
             assert stub_doc.strip() == (runtime or "").strip(), f"{node.name}.{item.name}"

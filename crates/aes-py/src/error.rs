@@ -254,6 +254,48 @@ pub fn io_error(path: &Path, err: &io::Error) -> PyErr {
     }
 }
 
+/// Names of the catalog scenarios, comma-separated.
+fn catalog_names() -> String {
+    aes_sim::catalog::catalog()
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Converts a simulator error (see the module docs).
+pub fn sim_error(err: &aes_sim::SimError) -> PyErr {
+    match err {
+        aes_sim::SimError::Scenario {
+            file,
+            field,
+            message,
+        } => {
+            // An empty field is the document itself (a TOML syntax error
+            // before any key): named `toml`, as for the configuration files.
+            let field = if field.is_empty() { "toml" } else { field };
+            input_error(field, message, Some(Path::new(file)))
+        }
+        aes_sim::SimError::UnknownScenario { name } => input_error(
+            "scenario",
+            &format!(
+                "unknown scenario `{name}`: give a .toml file or one of {}",
+                catalog_names()
+            ),
+            None,
+        ),
+        aes_sim::SimError::Config { field, message } => {
+            let rule = message
+                .strip_prefix(field.as_str())
+                .and_then(|rest| rest.strip_prefix(": "))
+                .unwrap_or(message);
+            input_error(field, rule, None)
+        }
+        aes_sim::SimError::Io { file, message } => PyOSError::new_err(format!("{file}: {message}")),
+        other => input_error("scenario", &other.to_string(), None),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

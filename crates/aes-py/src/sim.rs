@@ -19,14 +19,15 @@
 //! `status.monitor.dropped`. This file only converts: arguments in, arrays
 //! and dicts out.
 //!
-//! Errors (the one place where `SimError` becomes a Python exception):
+//! Errors (`crate::error::sim_error`, the one place where `SimError` becomes
+//! a Python exception):
 //! scenario errors → `InputError` naming the field as the TOML spells it
 //! (`ego.speed_mps`) and the file; an unknown catalog name → `InputError`
 //! (field `scenario`) listing the names; an unreadable file → `OSError`.
 
 use std::fs;
-use std::io;
-use std::path::{Path as FsPath, PathBuf};
+
+use std::path::PathBuf;
 
 use aes_core::control::ControlMode;
 use aes_core::state_machine::AesState;
@@ -37,77 +38,15 @@ use aes_sim::{
     SimResult,
 };
 use numpy::PyArray1;
-use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 
 use crate::config::path_arg;
 use crate::control::mode_arg;
-use crate::error::{input_error, type_error};
+use crate::error::{input_error, io_error, sim_error, type_error};
 use crate::path::PyPath;
 use crate::tuning::PyTuning;
 use crate::vehicle::PyVehicle;
-
-// ------------------------------------------------------------------ errors
-
-/// Names of the catalog scenarios, comma-separated.
-fn catalog_names() -> String {
-    catalog::catalog()
-        .iter()
-        .map(|(n, _)| *n)
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// Converts a simulator error (see the module docs).
-pub fn sim_error(err: &SimError) -> PyErr {
-    match err {
-        SimError::Scenario {
-            file,
-            field,
-            message,
-        } => {
-            // An empty field is the document itself (a TOML syntax error
-            // before any key): named `toml`, as for the configuration files.
-            let field = if field.is_empty() { "toml" } else { field };
-            input_error(field, message, Some(FsPath::new(file)))
-        }
-        SimError::UnknownScenario { name } => input_error(
-            "scenario",
-            &format!(
-                "unknown scenario `{name}`: give a .toml file or one of {}",
-                catalog_names()
-            ),
-            None,
-        ),
-        SimError::Config { field, message } => {
-            let rule = message
-                .strip_prefix(field.as_str())
-                .and_then(|rest| rest.strip_prefix(": "))
-                .unwrap_or(message);
-            input_error(field, rule, None)
-        }
-        SimError::Io { file, message } => PyOSError::new_err(format!("{file}: {message}")),
-        other => input_error("scenario", &other.to_string(), None),
-    }
-}
-
-/// An `OSError(errno, strerror, filename)` (Python picks the errno's
-/// subclass, e.g. `FileNotFoundError`).
-fn io_error(path: &FsPath, err: &io::Error) -> PyErr {
-    let filename = path.display().to_string();
-    match err.raw_os_error() {
-        Some(errno) => {
-            let text = err.to_string();
-            let strerror = text.split(" (os error").next().unwrap_or(&text).to_owned();
-            PyOSError::new_err((errno, strerror, filename))
-        }
-        None if err.kind() == io::ErrorKind::InvalidData => {
-            input_error("toml", "the file is not valid UTF-8", Some(path))
-        }
-        None => PyOSError::new_err(format!("{filename}: {err}")),
-    }
-}
 
 // ---------------------------------------------------------------- scenario
 
