@@ -847,6 +847,12 @@ class SimulationRun:
         A copy of the summary dict (see `aes-sim`'s `Summary`).
         """
     @property
+    def metrics(self) -> builtins.dict[builtins.str, typing.Any]:
+        r"""
+        A copy of the run's key figures (`aes_sim::metrics::RunMetrics`,
+        keys as `aes simulate --json`; ∞ and "not applicable" as None).
+        """
+    @property
     def plans(self) -> builtins.list[builtins.dict[builtins.str, typing.Any]]:
         r"""
         A new list of the path sets the AES acted on, one dict per event

@@ -318,10 +318,9 @@ impl PyAes {
     ) -> PyResult<Self> {
         let mode = mode_arg(&pyo3::types::PyString::new(py, mode))?;
         let aes = Aes::new(AesConfig {
-            vehicle,
-            tuning,
             mode,
             cycle_dt_s,
+            ..AesConfig::standard(vehicle, tuning)
         })
         .map_err(core_error)?;
         Ok(Self {
