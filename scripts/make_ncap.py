@@ -127,7 +127,7 @@ element not supported ...`), never silently:
   sees those true boxes. Entities without motion or action become static,
   occluding obstacles (the CPNCO parked cars).
 - **Init**: `TeleportAction` (`LanePosition`, `RelativeLanePosition`,
-  `WorldPosition`), step `SpeedAction`, `FollowTrajectoryAction` on a
+  `RelativeRoadPosition`, `WorldPosition`), step `SpeedAction`, `FollowTrajectoryAction` on a
   polyline (the vertices become waypoints; the target keeps walking 10 m
   past the last one), `EnvironmentAction` (no effect: the sensor is ideal).
 - **Storyboard**: acts started at once or by a `ParameterCondition`;
@@ -265,9 +265,9 @@ GAPS = """## Honest gaps
   the AES's path set (lane-change-sized offsets) finds no in-lane evasion
   (table above).
 - **Junction and turning scenarios** (CBNA, CBNAO, CBFA on the X-intersection,
-  CCFtap / CMFtap, CCCscp / CMCscp, CPTA) and the head-on and reversing ones
-  (CCFhos, CCFhol, CPRA) are refused: the simulator's road is a single
-  reference line, and `RoutePosition`, `RoadPosition`, `RelativeRoadPosition`,
+  CCFtap / CMFtap, CCCscp / CMCscp, CPTA), the head-on lane change (CCFhol)
+  and the reversing tests (CPRA) are refused: the simulator's road is a
+  single reference line, and `RoutePosition`, `RoadPosition`,
   `RelativeObjectPosition`, `ClothoidSpline` trajectories and
   `AngleCondition` are not supported yet.
 - **FCW tests** are not run (no driver reaction model).
@@ -278,7 +278,8 @@ GAPS = """## Honest gaps
 - **The ego's dynamics** are our passenger car's (mass, tyres, steering),
   with the Golf's box from the catalog; friction is 1.2 (the files give none).
 - **Impact speed** is the car's speed at first contact (for CCRm / CCRb the
-  relative speed is lower).
+  relative speed is lower, for the head-on CCFhos higher: there the AEB-only
+  car, stopped or nearly, is still hit by the oncoming target).
 """
 
 

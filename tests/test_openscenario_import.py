@@ -309,3 +309,20 @@ def test_spiral_reference_line_follows_its_curvature() -> None:
     arc = Geometry(s=0.0, x=0.0, y=0.0, hdg=0.0, length=10.0, kind="arc", curv_start=0.1, curv_end=0.1)
     xa, ya, _ = arc.pose_at(10.0)
     assert (xa, ya) == pytest.approx((10 * math.sin(1.0), 10 * (1 - math.cos(1.0))))
+
+
+@pytest.mark.parametrize(("speed_kph", "target_kph", "impact"), [(30, 50, 25), (80, 70, 75)])
+def test_head_on_target_meets_the_ego_front_at_the_impact_location(speed_kph, target_kph, impact):  # type: ignore[no-untyped-def]
+    params = {"Ego_speed_kph": speed_kph, "Target_init_speed_kph": target_kph, "ImpactLocation": impact}
+    imp = import_scenario(os.path.join(BASE_2026, "CCFhos.xosc"), params)
+    assert imp.document["road"]["lane_width_m"] == 3.5  # the marked road's lanes
+    r = open_loop(imp)
+    v, vt = speed_kph / 3.6, target_kph / 3.6
+    ego_ref0 = 50.0
+    target_ref0 = ego_ref0 + (v + vt) * 8.0  # RelativeRoadPosition ds, the 8 s start-up time
+    target_front0 = target_ref0 - (1.328 + 4.023 / 2)  # it faces the ego (heading pi)
+    t_impact = (target_front0 - ego_ref0 - EGO_FRONT_FROM_REF_M) / (v + vt)
+    face = r.series["target0.true.s_m"] - 4.023 / 2
+    assert crossing_time(r.time_s, -(face - ego_front(r)), 0.0) == pytest.approx(t_impact, abs=0.01)
+    lateral = r.series.at("target0.true.d_m", t_impact) - r.series.at("ego.d_m", t_impact)
+    assert lateral == pytest.approx(impact / 100 * EGO_WIDTH_M - EGO_WIDTH_M / 2, abs=0.05)

@@ -22,10 +22,10 @@ def test_shipped_data_carries_its_licence_and_source() -> None:
 def test_plan_2026_sorts_expressible_and_unexpressible_scenarios() -> None:
     p = ncap.plan("2026")
     supported = {s.scenario_id for s in p.supported}
-    assert {"CPNA", "CPFA", "CPNCO", "CPLA", "CBLA", "CCRs", "CCRm", "CCRb", "CMRs", "CMRb"} <= supported
+    assert {"CPNA", "CPFA", "CPNCO", "CPLA", "CBLA", "CCRs", "CCRm", "CCRb", "CMRs", "CMRb", "CCFhos"} <= supported
     reasons = {s.scenario_id: s.reason for s in p.unsupported}
     # Turning and junction scenarios are listed, each with the importer's refusal.
-    for sid in ("CCFtap", "CMFtap", "CBNA", "CBFA", "CCCscp"):
+    for sid in ("CCFtap", "CMFtap", "CBNA", "CBFA", "CCCscp"):  # CCFhos is supported
         assert sid in reasons and reasons[sid]
         assert ".xosc:" in reasons[sid]  # file and line of what is refused
     assert "warning" in reasons["CPLA_FCW"]

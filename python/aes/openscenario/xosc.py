@@ -29,7 +29,7 @@ pedestrian; ours are the box centres and the ego's centre of gravity):
   pedestrian -> ``pedestrian``, bicycle -> ``cyclist``, car, van, truck,
   motorbike -> ``vehicle``.
 * **Positions**: ``LanePosition``, ``RelativeLanePosition`` (``dLane``, ``ds``,
-  ``offset``), ``WorldPosition`` on a straight road, ``TrajectoryPosition`` on
+  ``offset``), ``RelativeRoadPosition`` (``ds``, ``dt``), ``WorldPosition`` on a straight road, ``TrajectoryPosition`` on
   a polyline.
 * **Init actions**: ``TeleportAction``, step ``SpeedAction``,
   ``FollowTrajectoryAction`` on a ``Polyline`` (the vertices become
@@ -74,7 +74,7 @@ SUPPORTED_ELEMENTS = frozenset(
     ParameterAssignments ParameterAssignment Vehicle Pedestrian BoundingBox Center Dimensions Performance Axles
     FrontAxle RearAxle AdditionalAxle Storyboard Init Actions GlobalAction EnvironmentAction Environment Weather
     Sun Precipitation Fog TimeOfDay RoadCondition Private PrivateAction TeleportAction Position LanePosition
-    RelativeLanePosition WorldPosition Orientation LongitudinalAction SpeedAction SpeedActionDynamics
+    RelativeLanePosition RelativeRoadPosition WorldPosition Orientation LongitudinalAction SpeedAction SpeedActionDynamics
     SpeedActionTarget AbsoluteTargetSpeed LongitudinalDistanceAction RoutingAction FollowTrajectoryAction
     TimeReference None TrajectoryFollowingMode TrajectoryRef Trajectory Shape Polyline Vertex Story Act
     ManeuverGroup Actors EntityRef Maneuver Event Action StartTrigger StopTrigger ConditionGroup Condition
@@ -422,6 +422,16 @@ class _Importer:
                 raise error_at(el, f"lane {lane} does not exist on road {self.road.id!r}", path) from None
             heading = self._orientation(el, scope, 0.0 if lane < 0 else math.pi)
             return s, t, heading, lane
+        if el.tag == "RelativeRoadPosition":
+            ref = scope.text(el, "entityRef")
+            other = self._entity(ref, el)
+            if other.s is None or other.t is None:
+                raise error_at(el, f"entity {ref!r} has no position yet (place it first)", path)
+            s = other.s + scope.number(el, "ds")
+            t = other.t + scope.number(el, "dt")
+            heading = self._orientation(el, scope, 0.0)
+            lane = self._lane_at(s, t)
+            return s, t, heading, lane
         if el.tag == "WorldPosition":
             if not self.road.is_straight:
                 raise error_at(el, "WorldPosition is supported on straight roads only", path)
@@ -441,6 +451,16 @@ class _Importer:
             s, t = _along_polyline(trajectory_points, along, el, path)
             return s, t, 0.0, None
         raise error_at(el, "position type not supported (LanePosition, RelativeLanePosition, WorldPosition, TrajectoryPosition)", path)
+
+    def _lane_at(self, s: float, t: float) -> int | None:
+        sec = self.road.section_at(s)
+        for lid in sec.lanes:
+            if lid == 0:
+                continue
+            a, b = self.road.lane_bounds_t(lid, s)
+            if min(a, b) <= t <= max(a, b):
+                return lid
+        return None
 
     def _orientation(self, el: Any, scope: Scope, default: float) -> float:
         o = el.find("Orientation")
