@@ -49,6 +49,7 @@ pub mod selection;
 pub mod state_machine;
 pub mod step_io;
 pub mod target;
+pub mod target_tracker;
 pub mod trigger;
 pub mod tuning;
 pub mod vehicle;

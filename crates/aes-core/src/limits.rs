@@ -20,6 +20,8 @@ pub const MAX_PATHS_PER_SIDE: usize = 16;
 pub const MAX_PATHS: usize = 2 * MAX_PATHS_PER_SIDE;
 /// Most targets (objects) handled in one cycle.
 pub const MAX_TARGETS: usize = 16;
+/// Most tracks of the target tracker ([`crate::target_tracker`]).
+pub const MAX_TRACKS: usize = 32;
 /// Most points of an explicit, caller-provided target trajectory.
 pub const MAX_PREDICTED_POINTS: usize = 64;
 /// Most coarse (collision-check) samples along one path.

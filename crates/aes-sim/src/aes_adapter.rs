@@ -5,13 +5,20 @@
 //! [`ActuatorRequest`]):
 //!
 //! - ego: odometry pose, v_x (≥ 0), yaw rate, a_x, a_y, v_y as measured;
-//! - targets: each sensed target becomes a CTRA `Target` in the current
-//!   vehicle frame with zero yaw rate and acceleration (the simulator's
-//!   sensor delivers no more); its speed is |v| and its heading the
-//!   direction of its velocity when moving (≥ [`MOVING_SPEED_MPS`]), else
-//!   the box heading; a `static` target gets speed 0 (the core's
-//!   `Static` must not move). Sensed static obstacles are added as `Static`
+//! - targets: the sensed targets (noisy, delayed by the latency) go through
+//!   the core's target tracker ([`aes_core::target_tracker`]): each becomes
+//!   a [`Detection`] in the odometry frame at its capture time
+//!   (t − `age_s`), the tracker filters it (constant velocity, stationary
+//!   hypothesis, coasting over dropouts, bad data dropped) and predicts
+//!   every track to the cycle time; each track becomes a CTRA `Target` in
+//!   the current vehicle frame (zero yaw rate and acceleration; a stationary
+//!   track has speed 0 and its box heading), its length and width grown by
+//!   [`BOX_MARGIN_SIGMAS`]·σ_p on each side (σ_p the track's position
+//!   standard deviation). The tracker's measurement noise is the scenario
+//!   sensor's, floored at [`MIN_TRACKER_NOISE`] (a noiseless sensor still
+//!   needs a positive R). Sensed static obstacles are added as `Static`
 //!   targets (so that the collision check sees a parked car on the road);
+//!   [`core_target`] is the untracked mapping (kept for callers);
 //! - drivable space: the road edges relative to the CoG
 //!   ([`crate::interface::RoadGeometry`]), strips of
 //!   [`aes_core::drivable::DEFAULT_STRIP_WIDTH_M`], length
@@ -34,10 +41,13 @@ use std::borrow::Cow;
 
 use aes_core::aes::{Aes, AesConfig, EgoState, Faults, StepInput, StepOutput};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M};
-use aes_core::math::{abs, atan2, hypot};
+use aes_core::math::{abs, atan2, hypot, sin_cos};
 use aes_core::road::to_road;
 use aes_core::state_machine::AesState;
 use aes_core::target::{Target, TargetKind, TargetSet};
+use aes_core::target_tracker::{
+    Detection, TargetTracker, TrackerConfig, TrackerReport, TrackerState,
+};
 
 use crate::error::SimError;
 use crate::interface::{ActuatorRequest, Controller, ControllerInput};
@@ -47,6 +57,13 @@ use crate::scenario::{ControlMode, Scenario};
 /// Below this speed a sensed target is treated as standing (its heading is
 /// its box's), m/s.
 pub const MOVING_SPEED_MPS: f64 = 0.1;
+
+/// Floor of the tracker's measurement noise σ_p (m) and σ_v (m/s).
+pub const MIN_TRACKER_NOISE: f64 = 0.01;
+
+/// A track's box grows by this many position standard deviations on each
+/// side.
+pub const BOX_MARGIN_SIGMAS: f64 = 2.0;
 
 /// Length of the drivable space handed to the AES on a straight road, m.
 pub const DRIVABLE_LENGTH_M: f64 = 150.0;
@@ -89,6 +106,9 @@ pub fn core_target(t: &SensedTarget) -> Target {
 pub struct AesController {
     aes: Aes,
     targets: TargetSet,
+    tracker: TargetTracker,
+    tracks: TrackerState,
+    tracker_report: TrackerReport,
     last: Option<StepOutput>,
     stepped: bool,
 }
@@ -105,9 +125,26 @@ impl AesController {
         config.mode = scenario.control_mode;
         config.cycle_dt_s = 1.0 / scenario.controller_rate_hz;
         let aes = Aes::new(config).map_err(|e| SimError::config(e.field(), e.to_string()))?;
+        let sensor = &scenario.sensor;
+        let floor = |x: f64| {
+            if x > MIN_TRACKER_NOISE {
+                x
+            } else {
+                MIN_TRACKER_NOISE
+            }
+        };
+        let tracker = TrackerConfig::new(
+            floor(sensor.position_noise_std_m),
+            floor(sensor.velocity_noise_std_mps),
+        )
+        .and_then(TargetTracker::new)
+        .map_err(|e| SimError::config(e.field(), e.to_string()))?;
         Ok(Self {
             aes,
             targets: TargetSet::new(),
+            tracker,
+            tracks: TrackerState::new(),
+            tracker_report: TrackerReport::default(),
             last: None,
             stepped: false,
         })
@@ -134,13 +171,55 @@ impl AesController {
         self.stepped
     }
 
-    /// Fills the target set from the sensed targets and obstacles; returns
-    /// how many did not fit.
-    fn fill_targets(&mut self, input: &ControllerInput) -> usize {
+    /// The tracker's report of the last cycle.
+    #[must_use]
+    pub fn tracker_report(&self) -> &TrackerReport {
+        &self.tracker_report
+    }
+
+    /// The tracker's state (its tracks).
+    #[must_use]
+    pub fn tracks(&self) -> &TrackerState {
+        &self.tracks
+    }
+
+    /// Fills the target set from the tracked targets and the sensed
+    /// obstacles; returns how many did not fit.
+    fn fill_targets(&mut self, t_s: f64, input: &ControllerInput) -> usize {
         self.targets.clear();
+        let e = &input.ego;
+        let (s, c) = sin_cos(e.yaw_rad);
+        let detections: Vec<Detection> = input
+            .targets
+            .iter()
+            .map(|t| Detection {
+                id: u32::try_from(t.id).unwrap_or(u32::MAX),
+                kind: t.kind,
+                time_s: t_s - t.age_s,
+                x_m: e.x_m + c * t.x_m - s * t.y_m,
+                y_m: e.y_m + s * t.x_m + c * t.y_m,
+                heading_rad: t.heading_rad + e.yaw_rad,
+                vx_mps: c * t.vx_mps - s * t.vy_mps,
+                vy_mps: s * t.vx_mps + c * t.vy_mps,
+                length_m: t.length_m,
+                width_m: t.width_m,
+            })
+            .collect();
+        self.tracker_report = self.tracker.update(&mut self.tracks, t_s, &detections);
         let mut dropped: usize = 0;
-        for t in &input.targets {
-            if self.targets.push(core_target(t)).is_err() {
+        for out in self.tracks.targets_at(self.tracker.config(), t_s) {
+            let g = out.target;
+            let (dx, dy) = (g.x_m - e.x_m, g.y_m - e.y_m);
+            let margin = 2.0 * BOX_MARGIN_SIGMAS * out.position_std_m();
+            let target = Target {
+                x_m: c * dx + s * dy,
+                y_m: -s * dx + c * dy,
+                heading_rad: g.heading_rad - e.yaw_rad,
+                length_m: g.length_m + margin,
+                width_m: g.width_m + margin,
+                ..g
+            };
+            if self.targets.push(target).is_err() {
                 dropped = dropped.saturating_add(1);
             }
         }
@@ -207,7 +286,7 @@ impl Controller for AesController {
     }
 
     fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest {
-        let dropped = self.fill_targets(input);
+        let dropped = self.fill_targets(t_s, input);
         self.stepped = false;
         let Some(drivable) = Self::drivable(input) else {
             return ActuatorRequest {
