@@ -61,6 +61,11 @@ pub const MOVING_SPEED_MPS: f64 = 0.1;
 /// Floor of the tracker's measurement noise σ_p (m) and σ_v (m/s).
 pub const MIN_TRACKER_NOISE: f64 = 0.01;
 
+/// A track without detections is dropped after this time, s: the sensor
+/// model has no dropouts inside its coverage, so a target that leaves the
+/// field of view is forgotten at once, as without the tracker.
+pub const COAST_TIMEOUT_S: f64 = 0.005;
+
 /// A track's box grows by this many position standard deviations on each
 /// side.
 pub const BOX_MARGIN_SIGMAS: f64 = 2.0;
@@ -137,7 +142,10 @@ impl AesController {
             floor(sensor.position_noise_std_m),
             floor(sensor.velocity_noise_std_mps),
         )
-        .and_then(TargetTracker::new)
+        .and_then(|mut config| {
+            config.coast_timeout_s = COAST_TIMEOUT_S;
+            TargetTracker::new(config)
+        })
         .map_err(|e| SimError::config(e.field(), e.to_string()))?;
         Ok(Self {
             aes,
