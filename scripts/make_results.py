@@ -15,7 +15,6 @@ come from. Takes about half a minute.
 from __future__ import annotations
 
 import argparse
-import re
 import subprocess
 import sys
 from pathlib import Path
@@ -56,26 +55,12 @@ def variant(
     vehicle: dict[str, float] | None = None,
     mode: str | None = None,
 ) -> aes.Scenario:
-    """`base` with `[plant]` fields and vehicle fields changed. The vehicle is
-    written out in full (the resolved one of `base`, with the changes) in place
-    of the file's `ego.vehicle`. A `[plant]` field of the file that is changed
-    is replaced; a field set to None is removed (back to its default)."""
-    text = base.toml
-    if vehicle:
-        fields = {**base.vehicle.to_dict(), **vehicle}
-        line = "vehicle = { " + ", ".join(f"{k} = {float(v)!r}" for k, v in fields.items()) + " }"
-        text, n = re.subn(r"^vehicle = .*$", line, text, count=1, flags=re.MULTILINE)
-        if n == 0:
-            text = text.replace("[ego]\n", f"[ego]\n{line}\n", 1)
-    if plant:
-        for k in plant:
-            text = re.sub(rf"^{re.escape(k)} = .*\n", "", text, flags=re.MULTILINE)
-        lines = "".join(f"{k} = {float(v)!r}\n" for k, v in plant.items() if v is not None)
-        if re.search(r"^\[plant\]\n", text, flags=re.MULTILINE):
-            text = re.sub(r"^\[plant\]\n", lambda m: m.group(0) + lines, text, count=1, flags=re.MULTILINE)
-        else:
-            text += "\n[plant]\n" + lines
-    sc = aes.Scenario.from_toml_str(text, file=f"{base.name} (variant)")
+    """`base` with `[plant]` fields and vehicle fields changed
+    (`Scenario.replace`): a vehicle field overrides the resolved vehicle of
+    `base`; a plant field set to None is removed (back to its default)."""
+    changes: dict[str, object] = {f"ego.vehicle.{k}": float(v) for k, v in (vehicle or {}).items()}
+    changes.update({f"plant.{k}": None if v is None else float(v) for k, v in (plant or {}).items()})
+    sc = base.replace(changes)
     return sc.with_mode(mode) if mode else sc  # type: ignore[arg-type]
 
 

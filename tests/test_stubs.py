@@ -27,6 +27,8 @@ _PYTHON_LAYER = {
     "load_scenario": "aes.simulation",
     "scenarios": "aes.simulation",
     "simulate": "aes.simulation",
+    "sweep": "aes.sweeps",
+    "sweep_summary": "aes.sweeps",
 }
 
 

@@ -63,6 +63,9 @@ from aes._core import (
 from aes._core import Scenario, SimulationRun, run_scenario, scenario_catalog
 from aes.simulation import SimulationResult, load_scenario, scenarios, simulate
 
+# Sweeps and Monte Carlo runs (issue #14): aes.sweep, aes.sweep_summary.
+from aes.sweeps import sweep, sweep_summary
+
 
 def _scenario_from_openscenario(path, parameters=None):  # type: ignore[no-untyped-def]
     """A scenario from an ASAM OpenSCENARIO XML base scenario (``.xosc``,
@@ -115,4 +118,7 @@ __all__ = [
     "scenario_catalog",
     "scenarios",
     "simulate",
+    # sweeps
+    "sweep",
+    "sweep_summary",
 ]

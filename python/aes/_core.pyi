@@ -1300,6 +1300,20 @@ class Scenario:
     def with_mode(self, mode: _Mode) -> Scenario:
         """The same scenario with another control mode; its ``toml`` has the
         top-level ``control_mode`` replaced (comments kept)."""
+    def replace(self, changes: dict[str, Any]) -> Scenario:
+        """A copy with the fields at the keys of ``changes`` (field paths as
+        the errors spell them: ``"ego.speed_mps"``, ``"targets[0].speed_mps"``,
+        ``"road.friction_coefficient"``) set, parsed and validated like a
+        file; a value None removes the field (back to its default). Missing
+        tables are created; a vehicle preset takes overrides
+        (``"ego.vehicle.mass_kg"``). The copy's ``toml`` is the edited document
+        (comments not kept) and its ``path`` None.
+
+        Raises:
+            InputError: ``field`` is the offending path (unknown field, wrong
+                type, out of range, no such array entry).
+            TypeError: ``changes`` is not a dict.
+        """
     @property
     def name(self) -> str:
         """Scenario name (the catalog key for catalog scenarios)."""

@@ -56,6 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_simulate_parser(subparsers)
     _add_scenarios_parser(subparsers)
     _add_ncap_parser(subparsers)
+    _add_sweep_parser(subparsers)
     return parser
 
 
@@ -280,6 +281,15 @@ def _add_simulate_parser(subparsers: Any) -> None:
         metavar="NAME=VALUE",
         help="set a parameter of a .xosc scenario (repeatable), e.g. --param Ego_speed_kph=40",
     )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        dest="set_fields",
+        metavar="PATH=VALUE",
+        help="set a scenario field (repeatable, Scenario.replace), e.g. --set ego.speed_mps=25 "
+        "--set targets[0].speed_mps=1.5 (the commands 'aes sweep' prints for its worst runs)",
+    )
     p.add_argument("--mode", choices=MODES, help="override the scenario's control mode")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
     p.add_argument(
@@ -322,6 +332,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             raise
         # The positional argument, not `aes plan --scenario`.
         raise _UsageError("aes simulate", " ".join(str(err).split())) from None
+    if args.set_fields:
+        scenario = scenario.replace(_parse_fields(args.set_fields, "aes simulate", "--set"))
     if args.compare_modes:
         if args.mode:
             raise _UsageError("aes simulate", "--mode and --compare-modes exclude each other")
@@ -361,6 +373,18 @@ def _parse_params(items: list[str]) -> dict[str, str]:
             raise _UsageError("aes simulate", f"--param: expected NAME=VALUE, got {item!r}")
         params[name.strip()] = value.strip()
     return params
+
+
+def _parse_fields(items: list[str], prog: str, option: str) -> dict[str, Any]:
+    from aes.sweeps import _value
+
+    fields: dict[str, Any] = {}
+    for item in items:
+        path, sep, value = item.partition("=")
+        if not sep or not path.strip() or not value.strip():
+            raise _UsageError(prog, f"{option}: expected PATH=VALUE, got {item!r}")
+        fields[path.strip()] = _value(value)
+    return fields
 
 
 def _fmt(value: float | None, unit: str, digits: int = 3) -> str:
@@ -539,3 +563,125 @@ def _cmd_ncap(args: argparse.Namespace) -> int:
 
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())
+
+
+# ---------------------------------------------------------------- aes sweep
+
+
+def _add_sweep_parser(subparsers: Any) -> None:
+    from aes.sweeps import BACKENDS
+
+    p = subparsers.add_parser(
+        "sweep",
+        help="run a scenario over a grid or random draws of its fields (AES vs AEB-only)",
+        description="Run a scenario once per combination of parameters (grid values are a "
+        "cartesian product; distributions are drawn per run with a seed derived from --seed and "
+        "the run index), each time with the AES and the AEB-only baseline, locally or on Ray or "
+        "Dask. Writes one row per run (Parquet or CSV) and prints the statistics (docs/sweeps.md).",
+    )
+    p.add_argument("scenario", metavar="NAME|FILE.toml", help="a catalog scenario or a scenario file")
+    p.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="PATH=SPEC",
+        help="a swept field (repeatable): PATH=v1,v2,... | start:stop:step | uniform(lo,hi) | "
+        "normal(mean,std) | truncnormal(mean,std,lo,hi) | choice(v1,v2,...), e.g. "
+        "--param ego.speed_mps=10:30:5 --param road.friction_coefficient=uniform(0.4,1.2)",
+    )
+    p.add_argument("--samples", type=int, default=None, metavar="N", help="runs per grid point (default 1)")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the sweep (default 0)")
+    p.add_argument("--backend", choices=BACKENDS, default="local", help="where the runs execute (default local)")
+    p.add_argument("--address", metavar="ADDR", help="Ray or Dask scheduler address (default: a local one)")
+    p.add_argument("--workers", type=int, default=None, metavar="N", help="workers (default: the CPU count)")
+    p.add_argument(
+        "--out",
+        metavar="FILE.parquet|FILE.csv",
+        help="write one row per run; finished runs go to FILE.journal.jsonl as the sweep goes",
+    )
+    p.add_argument("--resume", action="store_true", help="complete the sweep recorded in the --out journal")
+    p.add_argument("--plot", metavar="DIR", help="write the sweep figures to DIR")
+    p.add_argument("--worst", type=int, default=5, metavar="N", help="list the N worst runs (default 5)")
+    p.add_argument("--no-reference", action="store_true", help="skip the no-intervention run (no threat column)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--json", action="store_true", help="print the statistics as one JSON object")
+    p.set_defaults(func=_cmd_sweep)
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from aes.simulation import load_scenario
+    from aes.sweeps import Choice, Normal, TruncatedNormal, Uniform, format_summary, parse_spec, sweep, sweep_summary
+
+    prog = "aes sweep"
+    grid: dict[str, Any] = {}
+    random: dict[str, Any] = {}
+    for item in args.param:
+        try:
+            path, spec = parse_spec(item)
+        except ValueError as err:
+            raise _UsageError(prog, str(err)) from None
+        if path in grid or path in random:
+            raise _UsageError(prog, f"--param {path}: given twice")
+        if isinstance(spec, (Uniform, Normal, TruncatedNormal, Choice)):
+            random[path] = spec
+        else:
+            grid[path] = spec
+    if args.samples is not None and args.samples < 1:
+        raise _UsageError(prog, "--samples: must be >= 1")
+    if args.out and not str(args.out).lower().endswith((".parquet", ".csv")):
+        raise _UsageError(prog, "--out: give a .parquet or .csv file")
+    if args.resume and not args.out:
+        raise _UsageError(prog, "--resume needs --out (the journal sits next to it)")
+    try:
+        scenario = load_scenario(args.scenario)
+    except aes.InputError as err:
+        if getattr(err, "field", None) != "scenario":
+            raise
+        raise _UsageError(prog, " ".join(str(err).split())) from None
+    journal = f"{args.out}.journal.jsonl" if args.out else None
+    df = sweep(
+        scenario,
+        grid=grid,
+        random=random,
+        samples=args.samples,
+        seed=args.seed,
+        backend=args.backend,
+        workers=args.workers,
+        progress=not args.no_progress,
+        address=args.address,
+        reference=not args.no_reference,
+        journal=journal,
+        resume=args.resume,
+    )
+    if args.out:
+        _write_table(df, str(args.out))
+        if journal is not None and os.path.exists(journal):
+            os.remove(journal)
+    plots: list[str] = []
+    if args.plot:
+        from aes.plot_sweep import save_sweep_plots
+
+        plots = save_sweep_plots(args.plot, df)
+    summary = sweep_summary(df, worst=args.worst, scenario=scenario.path or scenario.name)
+    summary["out"] = args.out
+    summary["plots"] = plots
+    if args.json:
+        print(json.dumps(summary, allow_nan=False))
+    else:
+        print(format_summary(summary))
+        if args.out:
+            print(f"runs written to {args.out}")
+        if plots:
+            print(f"figures written to {args.plot} ({len(plots)} files)")
+    return 0
+
+
+def _write_table(df: Any, path: str) -> None:
+    """Parquet (pyarrow) or CSV by the extension, written to a temporary
+    file and renamed (never a half-written table)."""
+    tmp = f"{path}.tmp"
+    if path.lower().endswith(".parquet"):
+        df.to_parquet(tmp, index=False)
+    else:
+        df.to_csv(tmp, index=False)
+    os.replace(tmp, path)

@@ -94,6 +94,45 @@ impl PyPath {
         Ok(Self { inner })
     }
 
+    /// Rebuilds a pickled path (see `__reduce__`): the arguments of
+    /// `from_breakpoints`, positional.
+    #[staticmethod]
+    fn _from_state(
+        #[pyo3(from_py_with = side_arg)] side: Side,
+        breakpoints: &Bound<'_, PyAny>,
+        heading_rad: f64,
+        road_curvature_per_m: f64,
+    ) -> PyResult<Self> {
+        let rows = breakpoint_rows(breakpoints)?;
+        let inner = Path::from_breakpoints(side, rows, heading_rad, road_curvature_per_m)
+            .map_err(core_error)?;
+        Ok(Self { inner })
+    }
+
+    /// Pickling: the path is rebuilt from its breakpoints, initial heading
+    /// and road curvature (the same bits: the rest follows from them).
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, (&'static str, Vec<[f64; 3]>, f64, f64))> {
+        let restore = py.get_type::<Self>().getattr("_from_state")?;
+        let rows = self
+            .inner
+            .breakpoints()
+            .iter()
+            .map(|b| [b.time_s, b.curvature_per_m, b.speed_mps])
+            .collect();
+        Ok((
+            restore,
+            (
+                side_name(self.inner.side()),
+                rows,
+                self.inner.initial_heading_rad(),
+                self.inner.road_curvature_per_m(),
+            ),
+        ))
+    }
+
     /// Side of the manoeuvre: `"left"` (+y) or `"right"` (−y).
     #[getter]
     fn side(&self) -> &'static str {

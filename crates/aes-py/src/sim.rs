@@ -41,7 +41,7 @@ use aes_sim::{
 use numpy::PyArray1;
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString, PyTuple};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyList, PyString, PyTuple};
 
 use crate::config::path_arg;
 use crate::control::mode_arg;
@@ -184,6 +184,68 @@ impl PyScenario {
             file: self.file.clone(),
             on_disk: self.on_disk,
         }
+    }
+
+    /// A copy with the fields at the keys of `changes` set to its values,
+    /// parsed and validated like a file: `{"ego.speed_mps": 25.0,
+    /// "targets[0].speed_mps": 1.5, "road.friction_coefficient": 0.5}`.
+    /// Keys are field paths as the errors spell them (`docs/scenarios.md`);
+    /// values are numbers, booleans, strings, lists or dicts; None removes
+    /// the field (back to its default). Missing tables
+    /// are created (`sensor.seed`, `tuning.tte_factor`); a vehicle given by
+    /// its preset name takes overrides (`ego.vehicle.mass_kg`). The copy's
+    /// `toml` is the edited document (comments are not kept) and its `path`
+    /// is None; errors name the source and the path.
+    fn replace(&self, changes: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let mapping = changes
+            .cast::<PyDict>()
+            .map_err(|_| type_error("changes", "a dict of field path -> value", changes))?;
+        let mut list = Vec::with_capacity(mapping.len());
+        for (key, value) in mapping.iter() {
+            let path: String = key
+                .extract()
+                .map_err(|_| type_error("changes", "field paths (str) as keys", &key))?;
+            if value.is_none() {
+                list.push((path, None));
+                continue;
+            }
+            let value = py_to_toml(&value).map_err(|e| {
+                let got = value
+                    .get_type()
+                    .name()
+                    .map_or_else(|_| "<unknown>".to_owned(), |n| n.to_string());
+                input_error(&path, &format!("{e} (got {got})"), None)
+            })?;
+            list.push((path, Some(value)));
+        }
+        let (inner, toml) = Scenario::from_toml_with_changes(&self.toml, &self.file, &list)
+            .map_err(|e| sim_error(&e))?;
+        Ok(Self {
+            inner,
+            toml,
+            file: self.file.clone(),
+            on_disk: false,
+        })
+    }
+
+    /// Rebuilds a pickled scenario (see `__reduce__`): its document, source
+    /// name and whether that is a file on disk.
+    #[staticmethod]
+    fn _from_state(toml: &str, source: &str, on_disk: bool) -> PyResult<Self> {
+        Self::parse(toml, source, on_disk)
+    }
+
+    /// Pickling: a scenario is rebuilt from its document (parsed and
+    /// validated again; the same document gives the same scenario).
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, (String, String, bool))> {
+        let restore = py.get_type::<Self>().getattr("_from_state")?;
+        Ok((
+            restore,
+            (self.toml.clone(), self.file.clone(), self.on_disk),
+        ))
     }
 
     /// Scenario name (the catalog key for catalog scenarios).
@@ -351,6 +413,48 @@ impl PyScenario {
             self.file
         )
     }
+}
+
+/// A Python value (bool, int, float, str, list/tuple, dict) as a TOML value.
+fn py_to_toml(value: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
+    if let Ok(b) = value.cast::<PyBool>() {
+        return Ok(toml::Value::Boolean(b.is_true()));
+    }
+    if let Ok(s) = value.cast::<PyString>() {
+        return Ok(toml::Value::String(
+            s.to_cow().map_err(|e| e.to_string())?.into_owned(),
+        ));
+    }
+    if value.is_instance_of::<PyFloat>() {
+        let f: f64 = value
+            .extract()
+            .map_err(|_| "a float that cannot be read".to_owned())?;
+        return Ok(toml::Value::Float(f));
+    }
+    if let Ok(i) = value.extract::<i64>() {
+        return Ok(toml::Value::Integer(i));
+    }
+    if let Ok(d) = value.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (k, v) in d.iter() {
+            let key: String = k
+                .extract()
+                .map_err(|_| "table keys must be str".to_owned())?;
+            table.insert(key, py_to_toml(&v)?);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        let mut items = Vec::new();
+        for item in value.try_iter().map_err(|e| e.to_string())? {
+            items.push(py_to_toml(&item.map_err(|e| e.to_string())?)?);
+        }
+        return Ok(toml::Value::Array(items));
+    }
+    if let Ok(f) = value.extract::<f64>() {
+        return Ok(toml::Value::Float(f));
+    }
+    Err("expected a number, bool, str, list or dict".to_owned())
 }
 
 /// A TOML value as Python objects (tables → dict, arrays → list).

@@ -37,7 +37,7 @@ use crate::error::SimError;
 use crate::plant::PlantParams;
 use crate::toml_path;
 
-pub use document::toml_with_control_mode;
+pub use document::{toml_with_changes, toml_with_control_mode};
 pub use resolve::VEHICLE_PRESETS;
 use resolve::{resolve_tuning, resolve_vehicle};
 use sections::{yes, EgoFile};
@@ -203,6 +203,24 @@ impl Scenario {
         copy
     }
 
+    /// The scenario of document `text` with the fields at `changes` set
+    /// (paths as the errors spell them, e.g. `ego.speed_mps`,
+    /// `targets[0].speed_mps`; `None` removes a field, back to its default), parsed and validated like any document;
+    /// returns it with its new document ([`toml_with_changes`]).
+    ///
+    /// # Errors
+    /// As [`toml_with_changes`] and [`Self::from_toml_str`]: the error names
+    /// `file` and the offending path.
+    pub fn from_toml_with_changes(
+        text: &str,
+        file: &str,
+        changes: &[(String, Option<toml::Value>)],
+    ) -> Result<(Self, String), SimError> {
+        let edited = toml_with_changes(text, file, changes)?;
+        let scenario = Self::from_toml_str(&edited, file)?;
+        Ok((scenario, edited))
+    }
+
     /// Number of plant steps per controller cycle.
     #[must_use]
     pub fn plant_steps_per_cycle(&self) -> usize {
@@ -285,6 +303,65 @@ mod tests {
                 assert_eq!(edited.matches('#').count(), text.matches('#').count());
             }
         }
+    }
+
+    #[test]
+    fn changes_set_fields_by_path_and_are_validated() {
+        let text = crate::catalog::toml_of("vru-crossing").unwrap();
+        let changes = [
+            ("ego.speed_mps".to_owned(), toml::Value::Float(25.0)),
+            ("targets[0].speed_mps".to_owned(), toml::Value::Float(1.5)),
+            (
+                "road.friction_coefficient".to_owned(),
+                toml::Value::Float(0.5),
+            ),
+            ("ego.vehicle.mass_kg".to_owned(), toml::Value::Integer(1900)),
+            ("sensor.seed".to_owned(), toml::Value::Integer(7)),
+        ];
+        let (s, doc) = Scenario::from_toml_with_changes(text, "x.toml", &changes).unwrap();
+        let base = Scenario::from_toml_str(text, "x.toml").unwrap();
+        assert!((s.ego.speed_mps - 25.0).abs() < 1e-12);
+        assert!((s.targets[0].speed_mps - 1.5).abs() < 1e-12);
+        assert!((s.road.friction_coefficient - 0.5).abs() < 1e-12);
+        assert!((s.ego.vehicle.mass_kg - 1900.0).abs() < 1e-12);
+        assert_eq!(s.sensor.seed, 7);
+        // Everything else is the original scenario.
+        let mut back = s.clone();
+        back.ego.speed_mps = base.ego.speed_mps;
+        back.targets[0].speed_mps = base.targets[0].speed_mps;
+        back.road.friction_coefficient = base.road.friction_coefficient;
+        back.ego.vehicle.mass_kg = base.ego.vehicle.mass_kg;
+        back.sensor.seed = base.sensor.seed;
+        assert_eq!(back, base);
+        assert_eq!(Scenario::from_toml_str(&doc, "x.toml").unwrap(), s);
+
+        let err = |path: &str, value: toml::Value| {
+            Scenario::from_toml_with_changes(text, "x.toml", &[(path.to_owned(), Some(value))])
+                .unwrap_err()
+        };
+        let e = err("ego.speed_mps", toml::Value::Float(100.0));
+        assert_eq!(e.field(), "ego.speed_mps");
+        assert!(e.to_string().contains("x.toml"), "{e}");
+        assert_eq!(
+            err("targets[5].speed_mps", toml::Value::Float(1.0)).field(),
+            "targets[5].speed_mps"
+        );
+        assert_eq!(
+            err("ego.speed_mps.x", toml::Value::Float(1.0)).field(),
+            "ego.speed_mps.x"
+        );
+        assert_eq!(
+            err("ego..speed", toml::Value::Float(1.0)).field(),
+            "ego..speed"
+        );
+        let e = err("ego.sped_mps", toml::Value::Float(1.0));
+        assert!(e.field().starts_with("ego"), "{e}");
+        assert!(e.to_string().contains("sped_mps"), "{e}");
+        let e = err(
+            "road.friction_coefficient",
+            toml::Value::String("wet".to_owned()),
+        );
+        assert_eq!(e.field(), "road.friction_coefficient");
     }
 
     #[test]

@@ -1,0 +1,889 @@
+"""Parameter sweeps and Monte Carlo runs of a scenario (validation at scale).
+
+``aes.sweep(scenario, grid=..., random=..., samples=..., seed=...)`` runs a
+scenario once per combination of its parameters, each time with the AES and
+with the AEB-only baseline, and returns a pandas DataFrame with one row per
+run::
+
+    import aes
+    from aes.sweeps import Uniform
+
+    df = aes.sweep(
+        "vru-crossing",
+        grid={"ego.speed_mps": [15.0, 20.0, 25.0]},
+        random={"road.friction_coefficient": Uniform(0.6, 1.2)},
+        samples=20,
+        seed=1,
+    )
+    aes.sweep_summary(df)["avoidance"]
+
+Parameters are scenario field paths (``Scenario.replace``, ``docs/scenarios.md``).
+Grid values are lists (or ranges, NumPy arrays); the grid is their cartesian
+product, in the order given. Each grid point is run ``samples`` times
+(default 1) with the ``random`` parameters drawn anew: run ``i`` =
+``grid_point * samples + sample``.
+
+**Reproducibility.** Run ``i`` draws its random parameters from
+``numpy.random.SeedSequence(seed, spawn_key=(i, 0))`` (PCG64, in the order
+the parameters are given) and its ``seed`` column — the sensor's noise seed
+``sensor.seed`` of that run — from ``spawn_key=(i, 1)``. A run depends on
+nothing but (scenario, parameters, seed, i), the simulator is deterministic
+bit for bit, and rows are ordered by ``run``: the DataFrame is the same
+whatever the backend, the number of workers and the chunking, and a resumed
+sweep equals an uninterrupted one.
+
+**Columns.** ``run``, ``seed``, one column per parameter (named by its
+path), ``error`` (None, or ``"Type: message"`` when the run raised: a failed
+run is a row, never a crash), ``threat`` (whether the car without any
+intervention collides: the reference run; absent with ``reference=False``),
+then the metrics of the AES run as ``aes.<key>`` and of the AEB-only run as
+``aeb.<key>``: whatever :attr:`aes.SimulationRun.metrics` holds (the keys of
+``aes simulate --json``; a dict value is flattened one level to
+``aes.<key>.<sub>``).
+
+**Backends.** ``"local"``: threads in this process (the simulation releases
+the GIL), ``workers`` threads (default: the CPU count). ``"ray"``: tasks on
+the Ray cluster already initialised in this process, else ``ray.init(address)``
+(``address=None``: a local Ray with ``workers`` CPUs), retried by Ray when a
+worker dies (``max_retries``). ``"dask"``: tasks on ``distributed.Client(address)``,
+the current client, or a new ``LocalCluster(n_workers=workers)``, retried by
+Dask (``retries``). Ray and Dask are the optional extra ``aes[distributed]``.
+
+**Partial results.** With ``journal=PATH`` every finished chunk of runs is
+appended to a JSON-lines file (the first line describes the sweep); a killed
+sweep keeps what finished, and ``resume=True`` runs only what is missing
+(refusing a journal of another sweep).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import itertools
+import json
+import math
+import os
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from statistics import NormalDist
+from typing import TYPE_CHECKING, Any, Union
+
+import numpy as np
+
+from aes._core import Scenario, run_scenario
+from aes.simulation import load_scenario
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = [
+    "BACKENDS",
+    "Choice",
+    "Normal",
+    "TruncatedNormal",
+    "Uniform",
+    "parameter_columns",
+    "parse_spec",
+    "sweep",
+    "sweep_runs",
+    "sweep_summary",
+    "format_summary",
+    "wilson_interval",
+]
+
+#: The execution backends of :func:`sweep`.
+BACKENDS = ("local", "ray", "dask")
+#: Columns of every sweep row that are neither parameters nor metrics.
+BOOKKEEPING_COLUMNS = ("run", "seed", "error", "threat")
+#: Prefixes of the metric columns: the AES run, the AEB-only baseline.
+METRIC_PREFIXES = ("aes.", "aeb.")
+#: Format of the journal's first line.
+JOURNAL_FORMAT = 1
+
+
+# ------------------------------------------------------------ distributions
+
+
+@dataclass(frozen=True)
+class Uniform:
+    """Uniform on [low, high)."""
+
+    low: float
+    high: float
+
+    def __post_init__(self) -> None:
+        _check_finite("low", self.low)
+        _check_finite("high", self.high)
+        if not self.high > self.low:
+            raise ValueError(f"Uniform: high must be > low (got {self.low}, {self.high})")
+
+    def draw(self, rng: np.random.Generator) -> float:
+        return float(rng.uniform(self.low, self.high))
+
+
+@dataclass(frozen=True)
+class Normal:
+    """Normal with mean ``mean`` and standard deviation ``std`` (> 0)."""
+
+    mean: float
+    std: float
+
+    def __post_init__(self) -> None:
+        _check_finite("mean", self.mean)
+        _check_finite("std", self.std)
+        if not self.std > 0:
+            raise ValueError(f"Normal: std must be > 0 (got {self.std})")
+
+    def draw(self, rng: np.random.Generator) -> float:
+        return float(rng.normal(self.mean, self.std))
+
+
+@dataclass(frozen=True)
+class TruncatedNormal:
+    """Normal(mean, std) conditioned on [low, high], drawn by inverting the
+    CDF (one uniform draw per value: u ~ U(Φ(a), Φ(b)), x = μ + σ·Φ⁻¹(u))."""
+
+    mean: float
+    std: float
+    low: float
+    high: float
+
+    def __post_init__(self) -> None:
+        for name in ("mean", "std", "low", "high"):
+            _check_finite(name, getattr(self, name))
+        if not self.std > 0:
+            raise ValueError(f"TruncatedNormal: std must be > 0 (got {self.std})")
+        if not self.high > self.low:
+            raise ValueError(f"TruncatedNormal: high must be > low (got {self.low}, {self.high})")
+        unit = NormalDist()
+        if unit.cdf((self.high - self.mean) / self.std) - unit.cdf((self.low - self.mean) / self.std) < 1e-12:
+            raise ValueError("TruncatedNormal: [low, high] lies too far in the tail to sample")
+
+    def draw(self, rng: np.random.Generator) -> float:
+        unit = NormalDist()
+        a = unit.cdf((self.low - self.mean) / self.std)
+        b = unit.cdf((self.high - self.mean) / self.std)
+        u = float(rng.uniform(a, b))
+        u = min(max(u, math.nextafter(0.0, 1.0)), math.nextafter(1.0, 0.0))
+        x = self.mean + self.std * unit.inv_cdf(u)
+        return min(max(x, self.low), self.high)
+
+
+@dataclass(frozen=True)
+class Choice:
+    """One of ``values``, each equally likely."""
+
+    values: tuple[Any, ...]
+
+    def __init__(self, values: Iterable[Any]) -> None:
+        items = tuple(_native(v) for v in values)
+        if not items:
+            raise ValueError("Choice: give at least one value")
+        object.__setattr__(self, "values", items)
+
+    def draw(self, rng: np.random.Generator) -> Any:
+        return self.values[int(rng.integers(len(self.values)))]
+
+
+Distribution = Union[Uniform, Normal, TruncatedNormal, Choice]
+
+
+def _check_finite(name: str, value: float) -> None:
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
+        raise ValueError(f"{name}: expected a finite number, got {value!r}")
+
+
+def _native(value: Any) -> Any:
+    """NumPy scalars as Python values (so that rows, journals and
+    ``Scenario.replace`` see plain bool/int/float/str)."""
+    return value.item() if isinstance(value, np.generic) else value
+
+
+def _spec_to_json(spec: Any) -> Any:
+    if isinstance(spec, (Uniform, Normal, TruncatedNormal)):
+        return {"distribution": type(spec).__name__, **spec.__dict__}
+    if isinstance(spec, Choice):
+        return {"distribution": "Choice", "values": list(spec.values)}
+    return [_native(v) for v in spec]
+
+
+# --------------------------------------------------------------- CLI specs
+
+
+def _value(text: str) -> Any:
+    text = text.strip()
+    lower = text.lower()
+    if lower in ("true", "false"):
+        return lower == "true"
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def parse_spec(text: str) -> tuple[str, list[Any] | Distribution]:
+    """Parses ``PATH=SPEC`` of ``aes sweep --param``: returns the path and
+    either grid values (a list) or a distribution.
+
+    SPEC is ``v1,v2,...`` (values: numbers, true/false or words),
+    ``start:stop:step`` (start, start+step, ... up to and including stop),
+    ``uniform(low,high)``, ``normal(mean,std)``,
+    ``truncnormal(mean,std,low,high)`` or ``choice(v1,v2,...)``.
+
+    Raises:
+        ValueError: a malformed spec, naming it.
+    """
+    path, sep, spec = text.partition("=")
+    path, spec = path.strip(), spec.strip()
+    if not sep or not path or not spec:
+        raise ValueError(f"--param: expected PATH=SPEC, got {text!r}")
+    where = f"--param {path}"
+    if spec.endswith(")") and "(" in spec:
+        name, _, args = spec[:-1].partition("(")
+        name = name.strip().lower()
+        values = [_value(a) for a in args.split(",")] if args.strip() else []
+        factories: dict[str, tuple[int | None, Callable[..., Distribution]]] = {
+            "uniform": (2, Uniform),
+            "normal": (2, Normal),
+            "truncnormal": (4, TruncatedNormal),
+            "choice": (None, lambda *v: Choice(v)),
+        }
+        if name not in factories:
+            raise ValueError(f"{where}: unknown distribution {name!r} (uniform, normal, truncnormal, choice)")
+        arity, make = factories[name]
+        if arity is not None and len(values) != arity:
+            raise ValueError(f"{where}: {name} takes {arity} numbers, got {len(values)}")
+        try:
+            return path, make(*values)
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"{where}: {err}") from None
+    if ":" in spec:
+        parts = [_value(p) for p in spec.split(":")]
+        if len(parts) != 3 or not all(isinstance(p, (int, float)) and not isinstance(p, bool) for p in parts):
+            raise ValueError(f"{where}: a range is start:stop:step (numbers), got {spec!r}")
+        start, stop, step = parts
+        if not step > 0 or stop < start:
+            raise ValueError(f"{where}: a range needs step > 0 and stop >= start, got {spec!r}")
+        count = int(math.floor((stop - start) / step + 1e-9)) + 1
+        if count > 1_000_000:
+            raise ValueError(f"{where}: the range has {count} values (at most 1e6)")
+        ints = all(isinstance(p, int) for p in parts)
+        return path, [start + k * step if ints else float(start + k * step) for k in range(count)]
+    return path, [_value(v) for v in spec.split(",")]
+
+
+# ---------------------------------------------------------------- the plan
+
+
+@dataclass(frozen=True)
+class _Plan:
+    grid: dict[str, list[Any]]
+    random: dict[str, Distribution]
+    samples: int
+    seed: int
+    noise_seed: bool
+
+    @property
+    def points(self) -> int:
+        return math.prod(len(v) for v in self.grid.values())
+
+    @property
+    def runs(self) -> int:
+        return self.points * self.samples
+
+    def task(self, index: int) -> tuple[int, int, dict[str, Any]]:
+        """(run, seed, field path → value) of run ``index``."""
+        point, _ = divmod(index, self.samples)
+        changes: dict[str, Any] = {}
+        # Mixed-radix decoding of the grid point, first parameter slowest
+        # (itertools.product order).
+        sizes = [len(v) for v in self.grid.values()]
+        for (path, values), stride in zip(self.grid.items(), _strides(sizes)):
+            changes[path] = values[(point // stride) % len(values)]
+        rng = np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=(index, 0)))
+        for path, dist in self.random.items():
+            changes[path] = _native(dist.draw(rng))
+        state = np.random.SeedSequence(self.seed, spawn_key=(index, 1)).generate_state(1, dtype=np.uint64)
+        run_seed = int(state[0] >> np.uint64(1))  # 63 bits: a TOML integer
+        return index, run_seed, changes
+
+    def describe(self, scenario: Scenario, reference: bool) -> dict[str, Any]:
+        return {
+            "format": JOURNAL_FORMAT,
+            "scenario": scenario.toml,
+            "grid": {k: _spec_to_json(v) for k, v in self.grid.items()},
+            "random": {k: _spec_to_json(v) for k, v in self.random.items()},
+            "samples": self.samples,
+            "seed": self.seed,
+            "noise_seed": self.noise_seed,
+            "reference": reference,
+        }
+
+
+def _strides(sizes: list[int]) -> list[int]:
+    strides = []
+    acc = 1
+    for size in reversed(sizes):
+        strides.append(acc)
+        acc *= size
+    return list(reversed(strides))
+
+
+def _grid_values(path: str, values: Any) -> list[Any]:
+    if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
+        return [_native(values)]
+    out = [_native(v) for v in values]
+    if not out:
+        raise ValueError(f"grid[{path!r}]: give at least one value")
+    return out
+
+
+def _make_plan(
+    grid: Mapping[str, Any] | None,
+    random: Mapping[str, Any] | None,
+    samples: int | None,
+    seed: int,
+    noise_seed: bool,
+) -> _Plan:
+    if grid is not None and not isinstance(grid, Mapping):
+        raise TypeError(f"grid: expected a dict field path -> values, got {type(grid).__name__}")
+    if random is not None and not isinstance(random, Mapping):
+        raise TypeError(f"random: expected a dict field path -> distribution, got {type(random).__name__}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
+    if samples is not None and (isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1):
+        raise ValueError(f"samples: expected a positive integer, got {samples!r}")
+    g = {str(k): _grid_values(str(k), v) for k, v in (grid or {}).items()}
+    r: dict[str, Distribution] = {}
+    for k, v in (random or {}).items():
+        if not isinstance(v, (Uniform, Normal, TruncatedNormal, Choice)):
+            raise TypeError(
+                f"random[{k!r}]: expected aes.sweeps.Uniform, Normal, TruncatedNormal or Choice, "
+                f"got {type(v).__name__}"
+            )
+        if k in g:
+            raise ValueError(f"random[{k!r}]: the path is also in grid")
+        r[str(k)] = v
+    return _Plan(grid=g, random=r, samples=int(samples or 1), seed=int(seed), noise_seed=bool(noise_seed))
+
+
+# ----------------------------------------------------------------- one run
+
+
+def _flatten(prefix: str, metrics: Mapping[str, Any], row: dict[str, Any]) -> None:
+    for key, value in metrics.items():
+        if key in ("scenario", "controller"):
+            continue
+        if isinstance(value, Mapping):
+            for sub, v in value.items():
+                row[f"{prefix}{key}.{sub}"] = v if not isinstance(v, (list, dict)) else json.dumps(v)
+        elif isinstance(value, (list, tuple)):
+            row[f"{prefix}{key}"] = json.dumps(list(value))
+        else:
+            row[f"{prefix}{key}"] = value
+
+
+def _run_task(scenario: Scenario, task: tuple[int, int, dict[str, Any]], reference: bool, noise_seed: bool) -> dict[str, Any]:
+    index, run_seed, changes = task
+    row: dict[str, Any] = {"run": index, "seed": run_seed, **changes, "error": None}
+    try:
+        edits = dict(changes)
+        if noise_seed and "sensor.seed" not in edits:
+            edits["sensor.seed"] = run_seed
+        sc = scenario.replace(edits)
+        if reference:
+            row["threat"] = bool(run_scenario(sc, controller="none").metrics["collision"])
+        _flatten("aes.", run_scenario(sc, controller="aes").metrics, row)
+        _flatten("aeb.", run_scenario(sc, controller="aeb").metrics, row)
+    except Exception as err:  # noqa: BLE001 - a failed run is a row (issue #14)
+        row["error"] = f"{type(err).__name__}: {' '.join(str(err).split())}"
+    return row
+
+
+def sweep_runs(
+    scenario: Scenario, tasks: Sequence[tuple[int, int, dict[str, Any]]], reference: bool, noise_seed: bool
+) -> list[dict[str, Any]]:
+    """The rows of ``tasks`` (the unit of work a backend ships to a worker)."""
+    return [_run_task(scenario, t, reference, noise_seed) for t in tasks]
+
+
+# ---------------------------------------------------------------- backends
+
+
+def _chunks(indices: list[int], size: int) -> list[list[int]]:
+    return [indices[i : i + size] for i in range(0, len(indices), size)]
+
+
+def _run_local(
+    scenario: Scenario, chunks: list[list[tuple[int, int, dict[str, Any]]]], reference: bool, noise_seed: bool,
+    workers: int, emit: Callable[[list[dict[str, Any]]], None],
+) -> None:
+    if workers == 1:
+        for chunk in chunks:
+            emit(sweep_runs(scenario, chunk, reference, noise_seed))
+        return
+    pool = concurrent.futures.ThreadPoolExecutor(max_workers=workers, thread_name_prefix="aes-sweep")
+    try:
+        futures = [pool.submit(sweep_runs, scenario, c, reference, noise_seed) for c in chunks]
+        for fut in concurrent.futures.as_completed(futures):
+            emit(fut.result())
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _run_ray(
+    scenario: Scenario, chunks: list[list[tuple[int, int, dict[str, Any]]]], reference: bool, noise_seed: bool,
+    workers: int | None, address: str | None, emit: Callable[[list[dict[str, Any]]], None],
+) -> None:
+    try:
+        import ray
+    except ImportError:
+        raise ImportError("backend 'ray' needs Ray: pip install 'aes[distributed]'") from None
+    started = False
+    if not ray.is_initialized():
+        if address is not None:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=workers, log_to_driver=False)
+        started = True
+    try:
+        # max_retries: Ray re-runs a task whose worker died (not one that raised:
+        # a raising run is already a row).
+        remote = ray.remote(max_retries=3)(sweep_runs)
+        shared = ray.put(scenario)
+        pending = [remote.remote(shared, c, reference, noise_seed) for c in chunks]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            for ref in done:
+                emit(ray.get(ref))
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def _run_dask(
+    scenario: Scenario, chunks: list[list[tuple[int, int, dict[str, Any]]]], reference: bool, noise_seed: bool,
+    workers: int | None, address: str | None, emit: Callable[[list[dict[str, Any]]], None],
+) -> None:
+    try:
+        import distributed
+    except ImportError:
+        raise ImportError("backend 'dask' needs dask.distributed: pip install 'aes[distributed]'") from None
+    owned: list[Any] = []
+    if address is not None:
+        client = distributed.Client(address)
+        owned.append(client)
+    else:
+        try:
+            client = distributed.get_client()
+        except ValueError:
+            cluster = distributed.LocalCluster(
+                n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, dashboard_address=None
+            )
+            client = distributed.Client(cluster)
+            owned += [client, cluster]
+    try:
+        [shared] = client.scatter([scenario], broadcast=True)
+        # retries: Dask re-runs a task whose worker was lost.
+        futures = [
+            client.submit(sweep_runs, shared, c, reference, noise_seed, retries=3, pure=False) for c in chunks
+        ]
+        for fut in distributed.as_completed(futures):
+            emit(fut.result())
+    finally:
+        for thing in owned:
+            thing.close()
+
+
+# ----------------------------------------------------------------- journal
+
+
+def _read_journal(path: str, describe: dict[str, Any]) -> list[dict[str, Any]]:
+    rows: list[dict[str, Any]] = []
+    with open(path, encoding="utf-8") as f:
+        lines = f.read().split("\n")
+    try:
+        head = json.loads(lines[0])
+    except (json.JSONDecodeError, IndexError):
+        raise ValueError(f"journal: {path} is not a sweep journal") from None
+    if head != describe:
+        raise ValueError(
+            f"journal: {path} belongs to another sweep (scenario, parameters, samples or seed differ); "
+            "delete it or run that sweep"
+        )
+    for line in lines[1:]:
+        if not line.strip():
+            continue
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError:
+            break  # the line a killed sweep was writing
+    return rows
+
+
+class _Journal:
+    def __init__(self, path: str, describe: dict[str, Any], fresh: bool) -> None:
+        self.path = path
+        if fresh:
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(json.dumps(describe) + "\n")
+        else:
+            # Drop a torn last line before appending.
+            with open(path, encoding="utf-8") as f:
+                text = f.read()
+            if not text.endswith("\n"):
+                with open(path, "w", encoding="utf-8") as f:
+                    f.write(text[: text.rfind("\n") + 1])
+
+    def append(self, rows: list[dict[str, Any]]) -> None:
+        with open(self.path, "a", encoding="utf-8") as f:
+            for row in rows:
+                f.write(json.dumps(row) + "\n")
+            f.flush()
+            os.fsync(f.fileno())
+
+
+# ------------------------------------------------------------------- sweep
+
+
+def sweep(
+    scenario: str | os.PathLike[str] | Scenario,
+    *,
+    grid: Mapping[str, Any] | None = None,
+    random: Mapping[str, Any] | None = None,
+    samples: int | None = None,
+    seed: int = 0,
+    backend: str = "local",
+    workers: int | None = None,
+    progress: bool = True,
+    address: str | None = None,
+    reference: bool = True,
+    noise_seed: bool = True,
+    journal: str | os.PathLike[str] | None = None,
+    resume: bool = False,
+    chunk_size: int | None = None,
+) -> pd.DataFrame:
+    """Runs ``scenario`` over a grid and/or random draws of its fields; one
+    DataFrame row per run, ordered by run index (see the module docs).
+
+    Args:
+        scenario: a catalog name, a ``.toml`` path or a :class:`Scenario`.
+        grid: field path → values (list, range, array; a scalar is one value).
+        random: field path → :class:`Uniform`, :class:`Normal`,
+            :class:`TruncatedNormal` or :class:`Choice`.
+        samples: runs per grid point (default 1).
+        seed: the sweep's seed (non-negative integer).
+        backend: ``"local"``, ``"ray"`` or ``"dask"``.
+        workers: threads (local), CPUs of a new local Ray, workers of a new
+            Dask LocalCluster; default the CPU count.
+        progress: show a progress bar (tqdm, on stderr).
+        address: a Ray or Dask scheduler address to connect to.
+        reference: also run the car without intervention, for ``threat``.
+        noise_seed: set ``sensor.seed`` of run i to its ``seed`` (unless
+            ``sensor.seed`` is a swept parameter).
+        journal: JSON-lines file to append finished runs to.
+        resume: continue the sweep recorded in ``journal``.
+        chunk_size: runs per task (default: about 8 tasks per worker).
+
+    Raises:
+        ValueError / TypeError: a bad argument, naming it; an
+            ``InputError`` for a path that is not a field of the scenario
+            (checked on the first grid point before anything runs).
+        ImportError: backend ``"ray"``/``"dask"`` without the package.
+    """
+    import pandas as pd
+
+    if backend not in BACKENDS:
+        raise ValueError(f"backend: expected one of {', '.join(BACKENDS)}, got {backend!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"workers: expected a positive integer, got {workers!r}")
+    if chunk_size is not None and (isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1):
+        raise ValueError(f"chunk_size: expected a positive integer, got {chunk_size!r}")
+    sc = load_scenario(scenario)
+    plan = _make_plan(grid, random, samples, seed, noise_seed)
+    # A misspelt path fails here, once, rather than in every row.
+    first = plan.task(0)[2]
+    sc.replace({k: v for k, v in first.items()})
+
+    describe = plan.describe(sc, reference)
+    done: dict[int, dict[str, Any]] = {}
+    writer: _Journal | None = None
+    if journal is not None:
+        jpath = os.fspath(journal)
+        if resume and os.path.exists(jpath):
+            for row in _read_journal(jpath, describe):
+                done[int(row["run"])] = row
+            writer = _Journal(jpath, describe, fresh=False)
+        elif os.path.exists(jpath) and not resume:
+            raise ValueError(f"journal: {jpath} exists: resume it (resume=True, --resume) or delete it")
+        else:
+            writer = _Journal(jpath, describe, fresh=True)
+    elif resume:
+        raise ValueError("resume: needs a journal")
+
+    todo = [i for i in range(plan.runs) if i not in done]
+    lanes = workers or os.cpu_count() or 1
+    size = chunk_size or max(1, min(64, math.ceil(len(todo) / (8 * lanes))))
+    chunks = [[plan.task(i) for i in c] for c in _chunks(todo, size)]
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=plan.runs, initial=len(done), unit="run", desc=f"sweep {sc.name}", leave=False)
+
+    def emit(rows: list[dict[str, Any]]) -> None:
+        for row in rows:
+            done[int(row["run"])] = row
+        if writer is not None:
+            writer.append(rows)
+        if bar is not None:
+            bar.update(len(rows))
+
+    try:
+        if not chunks:
+            pass
+        elif backend == "local":
+            _run_local(sc, chunks, reference, plan.noise_seed, lanes, emit)
+        elif backend == "ray":
+            _run_ray(sc, chunks, reference, plan.noise_seed, workers, address, emit)
+        else:
+            _run_dask(sc, chunks, reference, plan.noise_seed, workers, address, emit)
+    finally:
+        if bar is not None:
+            bar.close()
+    return _frame([done[i] for i in range(plan.runs)], pd)
+
+
+def _frame(rows: list[dict[str, Any]], pd: Any) -> pd.DataFrame:
+    """The DataFrame of ``rows`` (ordered by run): the same rows give the
+    same frame, whichever order they finished in."""
+    columns: dict[str, None] = {}
+    for row in rows:
+        columns.update(dict.fromkeys(row))
+    df = pd.DataFrame.from_records(rows, columns=list(columns))
+    return df.reset_index(drop=True)
+
+
+def parameter_columns(df: pd.DataFrame) -> list[str]:
+    """The parameter columns of a sweep's DataFrame (field paths)."""
+    return [
+        c
+        for c in df.columns
+        if c not in BOOKKEEPING_COLUMNS and not any(str(c).startswith(p) for p in METRIC_PREFIXES)
+    ]
+
+
+# -------------------------------------------------------------- statistics
+
+
+def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion (Wilson 1927):
+    (p̂ + z²/2n ± z·√(p̂(1−p̂)/n + z²/4n²)) / (1 + z²/n), z the two-sided
+    normal quantile of ``confidence``. (nan, nan) for zero trials."""
+    if trials < 0 or not 0 <= successes <= trials:
+        raise ValueError(f"wilson_interval: need 0 <= successes <= trials, got {successes}, {trials}")
+    if not 0 < confidence < 1:
+        raise ValueError(f"confidence: must be in (0, 1), got {confidence}")
+    if trials == 0:
+        return (math.nan, math.nan)
+    z = NormalDist().inv_cdf(0.5 + confidence / 2)
+    n = trials
+    p = successes / n
+    centre = p + z * z / (2 * n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    denom = 1 + z * z / n
+    return (max(0.0, (centre - half) / denom), min(1.0, (centre + half) / denom))
+
+
+def _rate(successes: int, trials: int, confidence: float) -> dict[str, Any]:
+    lo, hi = wilson_interval(successes, trials, confidence)
+    return {
+        "count": successes,
+        "runs": trials,
+        "rate": successes / trials if trials else None,
+        "interval": [lo, hi] if trials else None,
+    }
+
+
+def _truthy(series: Any) -> Any:
+    return series.map(lambda v: bool(v) if v is not None and v == v else False)
+
+
+def _impact(df: pd.DataFrame, system: str) -> Any:
+    """Impact speed of ``system``'s run, 0 where it did not collide."""
+    speed = df[f"{system}.impact_speed_mps"].astype(float)
+    return speed.where(_truthy(df[f"{system}.collision"]), 0.0).fillna(0.0)
+
+
+def _interventions(df: pd.DataFrame, system: str) -> dict[str, int]:
+    col = f"{system}.intervention"
+    if col in df.columns:
+        words = df[col].map(lambda v: "none" if v is None or v != v else str(v))
+    elif f"{system}.activated" in df.columns:
+        activated = _truthy(df[f"{system}.activated"])
+        if system == "aes" and "aes.evasion_side" in df.columns:
+            side = df["aes.evasion_side"]
+            words = [
+                ("evade_" + str(s) if isinstance(s, str) else "brake") if a else "none"
+                for a, s in zip(activated, side)
+            ]
+        else:
+            words = ["brake" if a else "none" for a in activated]
+        import pandas as pd
+
+        words = pd.Series(words, index=df.index)
+    else:
+        return {}
+    counts = words.value_counts()
+    return {str(k): int(v) for k, v in sorted(counts.items())}
+
+
+def sweep_summary(
+    df: pd.DataFrame, *, confidence: float = 0.95, worst: int = 5, scenario: str | None = None
+) -> dict[str, Any]:
+    """The statistics of a sweep (JSON types only):
+
+    - ``runs``, ``errors`` (runs that raised; left out of everything below),
+      ``threats`` (runs whose car without intervention collides; all runs
+      count as threats without a ``threat`` column);
+    - ``avoidance``: for ``aes`` and ``aeb``, runs without a collision among
+      the threat runs: ``count``, ``runs``, ``rate`` and the Wilson
+      ``interval`` at ``confidence``;
+    - ``impact_speed_reduction_mps``: AEB-only minus AES impact speed (0
+      without a collision) over the runs where either collides: ``runs``,
+      ``mean``, ``min``, ``p05``, ``median``, ``p95``, ``max``;
+    - ``interventions``: counts by type for ``aes`` and ``aeb`` (the
+      ``intervention`` metric when the simulator reports it, else derived:
+      ``evade_left``/``evade_right`` for an AES evasion, ``brake``,
+      ``none``);
+    - ``false_interventions``: AES activations on the non-threat runs
+      (``count``, ``runs``, ``rate``, ``interval``); None without such runs;
+    - ``worst``: up to ``worst`` runs, AES collisions by impact speed first,
+      then the closest calls: ``run``, ``seed``, the parameters, the AES
+      and AEB outcome, and the ``aes simulate`` command that re-runs it
+      (when ``scenario`` names the scenario as the command line takes it).
+    """
+    if not 0 < confidence < 1:
+        raise ValueError(f"confidence: must be in (0, 1), got {confidence}")
+    params = parameter_columns(df)
+    has_error = df["error"].map(lambda v: isinstance(v, str)) if "error" in df.columns else None
+    ok = df[~has_error] if has_error is not None else df
+    threat = _truthy(ok["threat"]) if "threat" in ok.columns else None
+    threats = ok[threat] if threat is not None else ok
+    out: dict[str, Any] = {
+        "runs": int(len(df)),
+        "errors": int(has_error.sum()) if has_error is not None else 0,
+        "threats": int(len(threats)),
+        "confidence": confidence,
+        "parameters": params,
+    }
+    avoidance = {}
+    for system in ("aes", "aeb"):
+        col = f"{system}.collision"
+        if col in threats.columns:
+            avoided = int((~_truthy(threats[col])).sum())
+            avoidance[system] = _rate(avoided, int(len(threats)), confidence)
+    out["avoidance"] = avoidance
+    reduction = None
+    if {"aes.collision", "aeb.collision", "aes.impact_speed_mps", "aeb.impact_speed_mps"} <= set(threats.columns):
+        hit = _truthy(threats["aes.collision"]) | _truthy(threats["aeb.collision"])
+        delta = (_impact(threats, "aeb") - _impact(threats, "aes"))[hit].to_numpy(dtype=float)
+        if delta.size:
+            reduction = {
+                "runs": int(delta.size),
+                "mean": float(delta.mean()),
+                "min": float(delta.min()),
+                "p05": float(np.quantile(delta, 0.05)),
+                "median": float(np.median(delta)),
+                "p95": float(np.quantile(delta, 0.95)),
+                "max": float(delta.max()),
+            }
+        else:
+            reduction = {"runs": 0}
+    out["impact_speed_reduction_mps"] = reduction
+    out["interventions"] = {s: _interventions(ok, s) for s in ("aes", "aeb")}
+    false = None
+    if threat is not None and "aes.activated" in ok.columns:
+        calm = ok[~threat]
+        if len(calm):
+            false = _rate(int(_truthy(calm["aes.activated"]).sum()), int(len(calm)), confidence)
+    out["false_interventions"] = false
+    out["worst"] = _worst(ok, params, worst, scenario)
+    return out
+
+
+def _worst(ok: pd.DataFrame, params: list[str], count: int, scenario: str | None) -> list[dict[str, Any]]:
+    if count <= 0 or not len(ok) or "aes.collision" not in ok.columns:
+        return []
+    collided = _truthy(ok["aes.collision"])
+    speed = _impact(ok, "aes")
+    dist = ok["aes.min_distance_m"].astype(float).fillna(math.inf) if "aes.min_distance_m" in ok.columns else speed * 0
+    order = sorted(
+        range(len(ok)),
+        key=lambda k: (not collided.iloc[k], -speed.iloc[k], dist.iloc[k], int(ok["run"].iloc[k])),
+    )[:count]
+    rows = []
+    for k in order:
+        r = ok.iloc[k]
+        item: dict[str, Any] = {"run": int(r["run"]), "seed": int(r["seed"])}
+        item.update({p: _native(r[p]) for p in params})
+        item["aes_collision"] = bool(collided.iloc[k])
+        item["aes_impact_speed_mps"] = float(speed.iloc[k])
+        item["aes_min_distance_m"] = None if not math.isfinite(dist.iloc[k]) else float(dist.iloc[k])
+        if "aeb.collision" in ok.columns:
+            item["aeb_collision"] = bool(_truthy(ok["aeb.collision"]).iloc[k])
+        if scenario is not None:
+            sets = [f"--set {p}={_native(r[p])}" for p in params]
+            if "sensor.seed" not in params:
+                sets.append(f"--set sensor.seed={int(r['seed'])}")
+            item["command"] = " ".join(["aes simulate", scenario, *sets])
+        rows.append(item)
+    return rows
+
+
+def format_summary(summary: Mapping[str, Any]) -> str:
+    """The one-screen text of :func:`sweep_summary`."""
+    pct = lambda x: "-" if x is None else f"{100 * x:.1f} %"  # noqa: E731
+    lines = [
+        f"runs {summary['runs']}  errors {summary['errors']}  threats {summary['threats']}  "
+        f"(parameters: {', '.join(summary['parameters']) or 'none'})"
+    ]
+    conf = int(round(100 * summary["confidence"]))
+    for system, label in (("aes", "AES system"), ("aeb", "AEB only")):
+        a = summary["avoidance"].get(system)
+        if a and a["runs"]:
+            lo, hi = a["interval"]
+            lines.append(
+                f"avoidance {label:<10} {a['count']:>6}/{a['runs']:<6} {pct(a['rate']):>8}  "
+                f"[{pct(lo)}, {pct(hi)}] ({conf} % Wilson)"
+            )
+    red = summary.get("impact_speed_reduction_mps")
+    if red and red.get("runs"):
+        lines.append(
+            f"impact speed reduction AEB->AES over {red['runs']} runs with a collision: mean {red['mean']:.2f} m/s, "
+            f"p05 {red['p05']:.2f}, median {red['median']:.2f}, p95 {red['p95']:.2f}, min {red['min']:.2f}, "
+            f"max {red['max']:.2f}"
+        )
+    for system, counts in summary["interventions"].items():
+        if counts:
+            lines.append(f"interventions {system}: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
+    f = summary.get("false_interventions")
+    if f:
+        lo, hi = f["interval"]
+        lines.append(
+            f"false interventions (AES on non-threat runs) {f['count']}/{f['runs']} {pct(f['rate'])} "
+            f"[{pct(lo)}, {pct(hi)}]"
+        )
+    if summary["worst"]:
+        lines.append("worst runs:")
+        for w in summary["worst"]:
+            outcome = (
+                f"collision at {w['aes_impact_speed_mps']:.2f} m/s" if w["aes_collision"]
+                else f"closest {w['aes_min_distance_m'] if w['aes_min_distance_m'] is None else round(w['aes_min_distance_m'], 3)} m"
+            )
+            lines.append(f"  run {w['run']}: {outcome}" + (f"   {w['command']}" if "command" in w else ""))
+    return "\n".join(lines)
