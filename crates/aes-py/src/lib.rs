@@ -31,6 +31,7 @@ mod error;
 mod path;
 mod planner;
 mod ranking;
+mod record;
 mod sim;
 mod step;
 mod target;
@@ -38,6 +39,28 @@ mod trigger;
 mod tuning;
 mod vehicle;
 mod words;
+
+pyo3_stub_gen::module_doc!(
+    "aes._core",
+    "The compiled core of aes (PyO3 bindings of the Rust crate ``aes-core``).\n\n\
+     SI units with the unit in every name; ISO 8855 axes (x forward, y left, z up,\n\
+     positive yaw to the left). Refused inputs raise :class:`InputError` (a\n\
+     ``ValueError``) whose message starts with the field name; wrong types raise\n\
+     ``TypeError`` naming the argument.\n\n\
+     This stub is generated: ``cargo run -p aes-py --bin stub_gen``."
+);
+pyo3_stub_gen::module_variable!("aes._core", "__version__", &str);
+pyo3_stub_gen::export_verbatim!("aes._core", "__version__");
+
+/// The stub information of `aes._core`, gathered from the `gen_stub`
+/// registrations of every binding file (used by `src/bin/stub_gen.rs`).
+///
+/// # Errors
+/// When `pyproject.toml` cannot be read.
+pub fn stub_info() -> pyo3_stub_gen::Result<pyo3_stub_gen::StubInfo> {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    pyo3_stub_gen::StubInfo::from_pyproject_toml(root.join("pyproject.toml"))
+}
 
 /// The compiled core of the `aes` Python package.
 #[pymodule]
