@@ -88,8 +88,8 @@ def test_scenario_pickles_to_an_equal_scenario(short):
         assert back.source == sc.source and back.path == sc.path and back.mode == sc.mode
 
 
-def test_simulation_result_and_paths_pickle(short):
-    result = aes.simulate(short)
+def test_simulation_result_and_paths_pickle():
+    result = aes.simulate("vru-crossing")
     back = pickle.loads(pickle.dumps(result))
     assert back.metrics() == result.metrics()
     assert back.summary == result.summary
@@ -210,7 +210,7 @@ def test_sweep_rows_are_the_runs_whatever_the_workers_and_chunks(short):
 def test_a_failing_run_is_a_row_and_a_bad_path_fails_at_once(short):
     df = aes.sweep(short, grid={"road.friction_coefficient": [1.0, 3.0]}, progress=False, reference=False)
     assert len(df) == 2
-    assert df["error"].iloc[0] is None
+    assert pd.isna(df["error"].iloc[0])
     assert "road.friction_coefficient" in df["error"].iloc[1] and "InputError" in df["error"].iloc[1]
     assert math.isnan(df["aes.min_distance_m"].iloc[1])
     assert "threat" not in df.columns
@@ -332,7 +332,7 @@ def test_cli_sweep_writes_runs_plots_and_reruns_the_worst(short, tmp_path, capsy
     assert rerun["min_distance_m"] == row["aes.min_distance_m"]
     # CSV, the same rows; the text summary fits a screen.
     csv = tmp_path / "runs.csv"
-    assert main([*argv[:-7], "--out", str(csv), "--no-progress"]) == 0
+    assert main([*argv[:8], "--samples", "2", "--seed", "3", "--out", str(csv), "--no-progress"]) == 0
     text = capsys.readouterr().out
     assert len(text.splitlines()) <= 25 and "avoidance AES system" in text
     assert pd.read_csv(csv)["aes.min_distance_m"].tolist() == pytest.approx(df["aes.min_distance_m"].tolist())

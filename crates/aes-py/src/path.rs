@@ -107,6 +107,7 @@ impl PyPath {
     /// Rebuilds a pickled path (see `__reduce__`): the arguments of
     /// `from_breakpoints`, positional.
     #[staticmethod]
+    #[gen_stub(skip)]
     fn _from_state(
         #[pyo3(from_py_with = side_arg)] side: Side,
         breakpoints: &Bound<'_, PyAny>,
@@ -121,6 +122,7 @@ impl PyPath {
 
     /// Pickling: the path is rebuilt from its breakpoints, initial heading
     /// and road curvature (the same bits: the rest follows from them).
+    #[gen_stub(skip)]
     fn __reduce__<'py>(
         &self,
         py: Python<'py>,

@@ -172,7 +172,11 @@ impl PyScenario {
     /// its preset name takes overrides (`ego.vehicle.mass_kg`). The copy's
     /// `toml` is the edited document (comments are not kept) and its `path`
     /// is None; errors name the source and the path.
-    fn replace(&self, changes: &Bound<'_, PyAny>) -> PyResult<Self> {
+    fn replace(
+        &self,
+        #[gen_stub(override_type(type_repr = "builtins.dict[builtins.str, typing.Any]", imports = ("builtins", "typing")))]
+        changes: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
         let mapping = changes
             .cast::<PyDict>()
             .map_err(|_| type_error("changes", "a dict of field path -> value", changes))?;
@@ -207,12 +211,14 @@ impl PyScenario {
     /// Rebuilds a pickled scenario (see `__reduce__`): its document, source
     /// name and whether that is a file on disk.
     #[staticmethod]
+    #[gen_stub(skip)]
     fn _from_state(toml: &str, source: &str, on_disk: bool) -> PyResult<Self> {
         Self::parse(toml, source, on_disk)
     }
 
     /// Pickling: a scenario is rebuilt from its document (parsed and
     /// validated again; the same document gives the same scenario).
+    #[gen_stub(skip)]
     fn __reduce__<'py>(
         &self,
         py: Python<'py>,
