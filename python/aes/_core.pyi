@@ -735,6 +735,19 @@ class Scenario:
         The same scenario with another control mode; its ``toml`` has the
         top-level ``control_mode`` replaced (comments kept).
         """
+    def replace(self, changes: builtins.dict[builtins.str, typing.Any]) -> Scenario:
+        r"""
+        A copy with the fields at the keys of `changes` set to its values,
+        parsed and validated like a file: `{"ego.speed_mps": 25.0,
+        "targets[0].speed_mps": 1.5, "road.friction_coefficient": 0.5}`.
+        Keys are field paths as the errors spell them (`docs/scenarios.md`);
+        values are numbers, booleans, strings, lists or dicts; None removes
+        the field (back to its default). Missing tables
+        are created (`sensor.seed`, `tuning.tte_factor`); a vehicle given by
+        its preset name takes overrides (`ego.vehicle.mass_kg`). The copy's
+        `toml` is the edited document (comments are not kept) and its `path`
+        is None; errors name the source and the path.
+        """
     def to_dict(self) -> builtins.dict[builtins.str, typing.Any]:
         r"""
         Every resolved field (defaults filled in) as nested dicts/lists.
