@@ -36,6 +36,10 @@ pub(crate) fn freeze<'py, T>(array: Bound<'py, T>) -> PyResult<Bound<'py, T>> {
     Ok(array)
 }
 
+/// The arguments of `Path._from_state`: side, breakpoint rows, initial
+/// heading, road curvature.
+type PathState = (&'static str, Vec<[f64; 3]>, f64, f64);
+
 /// One evasive (or reference) path: ten breakpoints t0…t9 of curvature and
 /// speed (paper §IV-B), sampled exactly, in the road-aligned frame at t0.
 #[pyo3_stub_gen::derive::gen_stub_pyclass]
@@ -123,10 +127,7 @@ impl PyPath {
     /// Pickling: the path is rebuilt from its breakpoints, initial heading
     /// and road curvature (the same bits: the rest follows from them).
     #[gen_stub(skip)]
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, (&'static str, Vec<[f64; 3]>, f64, f64))> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, PathState)> {
         let restore = py.get_type::<Self>().getattr("_from_state")?;
         let rows = self
             .inner

@@ -318,6 +318,8 @@ mod tests {
             ("ego.vehicle.mass_kg".to_owned(), toml::Value::Integer(1900)),
             ("sensor.seed".to_owned(), toml::Value::Integer(7)),
         ];
+        let changes: Vec<(String, Option<toml::Value>)> =
+            changes.into_iter().map(|(k, v)| (k, Some(v))).collect();
         let (s, doc) = Scenario::from_toml_with_changes(text, "x.toml", &changes).unwrap();
         let base = Scenario::from_toml_str(text, "x.toml").unwrap();
         assert!((s.ego.speed_mps - 25.0).abs() < 1e-12);
