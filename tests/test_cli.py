@@ -42,9 +42,11 @@ def test_plan_json_and_plot(tmp_path, capsys, vehicle, tuning):
     assert [p["side"] for p in document["paths"]] == [p.side for p in expected]
     for got, path in zip(document["paths"], expected):
         assert np.array_equal(np.array(got["breakpoints"]), path.breakpoints)
-        assert got["t8_s"] == path.t8_s
-        assert got["lateral_reach_m"] == path.max_lateral_offset_m
-        assert abs(got["max_curvature_per_m"]) == np.max(np.abs(path.breakpoints[:, 1]))
+        # Figures are rounded to 12 significant digits (aes.cli.JSON_DIGITS),
+        # the breakpoints are exact.
+        assert got["t8_s"] == pytest.approx(path.t8_s, rel=1e-11, abs=0.0)
+        assert got["lateral_reach_m"] == pytest.approx(path.max_lateral_offset_m, rel=1e-11, abs=0.0)
+        assert abs(got["max_curvature_per_m"]) == pytest.approx(np.max(np.abs(path.breakpoints[:, 1])), rel=1e-11, abs=0.0)
     assert document["input"]["speed_mps"] == 20.0
     assert document["plot"] == str(png)
 

@@ -79,11 +79,15 @@ def test_json_reports_the_papers_simulation(crossing_json):
 
 def test_json_is_the_library_result(crossing_json):
     """The command line prints what `aes.simulate(...).metrics()` returns
-    (another process: the runs are bit-reproducible)."""
+    (another process: the runs are bit-reproducible), floats rounded to
+    aes.cli.JSON_DIGITS significant digits."""
+    from aes.cli import _rounded
+
     d, png = crossing_json
     expected = aes.simulate("vru-crossing").metrics()
     expected["plot"] = str(png)
-    assert d == expected
+    expected["csv"] = None
+    assert d == _rounded(expected)
 
 
 def test_plot_writes_a_png(crossing_json):

@@ -5,16 +5,25 @@ a ``_add_<name>_parser(subparsers)`` that declares its options, so later
 commands (``aes simulate``, ``aes scenarios``) slot in beside ``aes plan``.
 
 Exit codes: 0 success, 2 bad input (bad option, bad TOML file, refused
-argument, unreadable file). Errors print one line, ``aes: error: ...``, to
-stderr, never a traceback.
+argument, unreadable file), 3 a collision with ``aes simulate
+--fail-on-collision``, 130 interrupted. Errors print one line, ``aes: error:
+...``, to stderr, never a traceback.
+
+JSON documents (``--json``) round every float to :data:`JSON_DIGITS`
+significant digits (``3.01``, not ``3.0100000000000002``), except the paths'
+``breakpoints`` of ``aes plan``, which stay exact so that a path can be
+rebuilt from them; keys are those of the Python API.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
+import threading
+import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -26,6 +35,79 @@ __all__ = ["main", "build_parser"]
 EXIT_BAD_INPUT = 2
 #: Exit code for a bug in aes itself.
 EXIT_INTERNAL_ERROR = 1
+#: Exit code of ``aes simulate --fail-on-collision`` when the AES run collided.
+EXIT_COLLISION = 3
+#: Significant digits of the floats in the ``--json`` documents.
+JSON_DIGITS = 12
+#: A run that takes longer than this (wall clock, s) gets a progress line on
+#: stderr (a terminal only, never with ``--json``).
+PROGRESS_AFTER_S = 2.0
+
+
+#: Keys whose values the JSON documents keep exact (see the module docs).
+_EXACT_KEYS = frozenset({"breakpoints"})
+
+
+def _rounded(value: Any, digits: int = JSON_DIGITS) -> Any:
+    """``value`` with every float rounded to ``digits`` significant digits
+    (dicts, lists and tuples recursively, except under :data:`_EXACT_KEYS`;
+    other values unchanged)."""
+    if isinstance(value, float):
+        return float(f"{value:.{digits}g}") if math.isfinite(value) else value
+    if isinstance(value, dict):
+        return {k: v if k in _EXACT_KEYS else _rounded(v, digits) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_rounded(v, digits) for v in value]
+    return value
+
+
+def _dumps(document: Any) -> str:
+    """One-line JSON with the floats rounded (:data:`JSON_DIGITS`)."""
+    return json.dumps(_rounded(document), allow_nan=False)
+
+
+class _Progress:
+    """A progress line on ``stream`` while a long call runs: nothing for
+    the first ``after_s`` seconds, then ``aes: <label> ... 5 s`` rewritten
+    in place every second, erased at the end. Only when ``stream`` is a
+    terminal and ``enabled``."""
+
+    def __init__(self, label: str, *, enabled: bool = True, stream: Any = None, after_s: float = PROGRESS_AFTER_S) -> None:
+        self.stream = sys.stderr if stream is None else stream
+        isatty = getattr(self.stream, "isatty", None)
+        self.enabled = bool(enabled and callable(isatty) and isatty())
+        self.label = label
+        self.after_s = after_s
+        self.shown = False
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+
+    def _run(self) -> None:
+        start = time.monotonic()
+        if self._stop.wait(self.after_s):
+            return
+        while True:
+            elapsed = time.monotonic() - start
+            self.stream.write(f"\raes: {self.label} ... {elapsed:.0f} s")
+            self.stream.flush()
+            self.shown = True
+            if self._stop.wait(1.0):
+                return
+
+    def __enter__(self) -> _Progress:
+        if self.enabled:
+            self._thread = threading.Thread(target=self._run, daemon=True)
+            self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._thread is None:
+            return
+        self._stop.set()
+        self._thread.join()
+        if self.shown:
+            self.stream.write("\r\033[K")
+            self.stream.flush()
 
 
 class _Parser(argparse.ArgumentParser):
@@ -169,7 +251,11 @@ def _add_plan_parser(subparsers: Any) -> None:
     config.add_argument("--vehicle", metavar="FILE.toml", help="vehicle parameters (default: passenger car)")
     config.add_argument("--tuning", metavar="FILE.toml", help="tuning (default: standard)")
     out = p.add_argument_group("output")
-    out.add_argument("--plot", metavar="FILE.png", help="write a top-view PNG of the path set")
+    out.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        help="write a top-view PNG of the path set (a directory: DIR/paths.png; no extension: .png added)",
+    )
     out.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     p.set_defaults(func=_cmd_plan)
 
@@ -204,14 +290,16 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         "right_limit_m": args.right_limit_m,
         "scenario": args.scenario,
     }
+    plot = _resolve_plot(args, "aes plan", "paths")
     paths = aes.plan_paths(vehicle, tuning, **inputs)
     summaries = [_path_summary(p) for p in paths]
+    reason = None if paths else _no_path_reason(vehicle, tuning, inputs)
 
-    if args.plot:
+    if plot:
         from aes.plot import save_path_set_png
 
         save_path_set_png(
-            args.plot,
+            plot,
             paths,
             vehicle,
             left_limit_m=args.left_limit_m,
@@ -224,15 +312,51 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         )
 
     if args.json:
-        document = {"input": inputs, "paths": summaries, "plot": args.plot}
-        print(json.dumps(document, allow_nan=False))
+        document = {"input": inputs, "paths": summaries, "plot": plot, "no_path_reason": reason}
+        print(_dumps(document))
     else:
-        _print_plan_table(inputs, summaries, args.plot)
+        _print_plan_table(inputs, summaries, plot, reason)
     return 0
 
 
+def _no_path_reason(vehicle: aes.Vehicle, tuning: aes.Tuning, inputs: dict[str, Any]) -> str:
+    """Why the planner returned no path, from what it reports: the speed
+    against ``tuning.min_speed_mps`` (at the start and after the scenario's
+    pre-braking, ``capabilities``), the room between the limits and the body
+    plus margin, and the road curvature against the car's capability."""
+    v0 = float(inputs["speed_mps"])
+    v_min = float(tuning.min_speed_mps)
+    if v0 < v_min:
+        return f"speed too low: {v0:g} m/s is below tuning.min_speed_mps = {v_min:g} m/s"
+    caps = aes.capabilities(vehicle, tuning, speed_mps=v0)
+    cap = next(c for c in caps.scenarios if c.number == inputs["scenario"])
+    if cap.speed_mps < v_min:
+        return (
+            f"speed too low: the pre-braking of scenario {inputs['scenario']} leaves "
+            f"{cap.speed_mps:.3g} m/s, below tuning.min_speed_mps = {v_min:g} m/s"
+        )
+    need = 0.5 * float(vehicle.width_m) + float(tuning.lateral_margin_m)
+    left, right = float(inputs["left_limit_m"]), float(inputs["right_limit_m"])
+    if left < need and -right < need:
+        return (
+            f"no room: both limits ({right:g} / {left:g} m) are closer than half the body width "
+            f"plus tuning.lateral_margin_m ({need:.3g} m)"
+        )
+    road = abs(float(inputs["road_curvature_per_m"]))
+    if road >= 0.5 * float(cap.max_curvature_per_m):
+        return (
+            f"road too curved: |--road-curvature-per-m| = {road:g} 1/m against the car's maximum "
+            f"curvature {cap.max_curvature_per_m:.3g} 1/m at this speed (scenario {inputs['scenario']})"
+        )
+    return (
+        "no path fits: every candidate leaves the drivable space (body plus "
+        f"tuning.lateral_margin_m = {tuning.lateral_margin_m:g} m) or its profile is not plannable "
+        "(longer than 30 s, or the road turns by more than pi/2 along it)"
+    )
+
+
 def _print_plan_table(
-    inputs: dict[str, Any], summaries: list[dict[str, Any]], plot: str | None
+    inputs: dict[str, Any], summaries: list[dict[str, Any]], plot: str | None, reason: str | None = None
 ) -> None:
     print(
         f"speed {inputs['speed_mps']:g} m/s, scenario {inputs['scenario']}, "
@@ -250,6 +374,8 @@ def _print_plan_table(
     left = sum(1 for s in summaries if s["side"] == "left")
     print(f"{left} left and {len(summaries) - left} right paths", end="")
     print(f"; plot written to {plot}" if plot else "")
+    if reason:
+        print(f"no path: {reason}")
 
 
 # ------------------------------------------------- aes simulate, aes scenarios
@@ -286,9 +412,20 @@ def _add_simulate_parser(subparsers: Any) -> None:
         "--plot",
         metavar="FILE.png",
         help="write the figures to FILE.png (default without --json: <scenario>.png, "
-        "or <scenario>-modes.png with --compare-modes)",
+        "or <scenario>-modes.png with --compare-modes; a directory: that name inside it; "
+        "no extension: .png added)",
     )
     p.add_argument("--no-plot", action="store_true", help="write no figure")
+    p.add_argument(
+        "--csv",
+        metavar="FILE.csv",
+        help="write every channel of the AES run (one row per controller cycle) to FILE.csv",
+    )
+    p.add_argument(
+        "--fail-on-collision",
+        action="store_true",
+        help=f"exit with status {EXIT_COLLISION} when the AES run collides (any mode with --compare-modes)",
+    )
     p.add_argument("--no-baseline", action="store_true", help="skip the AEB-only baseline run")
     p.add_argument(
         "--compare-modes",
@@ -299,12 +436,38 @@ def _add_simulate_parser(subparsers: Any) -> None:
     p.set_defaults(func=_cmd_simulate)
 
 
-def _plot_target(args: argparse.Namespace, name: str) -> str | None:
-    if args.no_plot:
+def _resolve_plot(args: argparse.Namespace, command: str, name: str) -> str | None:
+    """The file the figure goes to, or None: ``--plot`` as given, inside it
+    when it is an existing directory (``DIR/<name>.png``), ``.png`` added
+    when it has no extension; without ``--plot`` the default ``<name>.png``
+    (``aes simulate`` without ``--json``). Refuses ``--plot ""``, ``--plot``
+    with ``--no-plot`` and a format matplotlib cannot write."""
+    given = getattr(args, "plot", None)
+    no_plot = bool(getattr(args, "no_plot", False))
+    if given is not None and not str(given).strip():
+        raise _UsageError(command, "--plot: expected a file or directory name, got an empty string")
+    if given is not None and no_plot:
+        raise _UsageError(command, "--plot and --no-plot exclude each other")
+    if no_plot:
         return None
-    if args.plot:
-        return str(args.plot)
-    return None if args.json else f"{name}.png"
+    if given is None:
+        return None if args.json or command != "aes simulate" else f"{name}.png"
+    target = os.fspath(given)
+    if os.path.isdir(target):
+        return os.path.join(target, f"{name}.png")
+    ext = os.path.splitext(target)[1].lower()
+    if not ext:
+        return target + ".png"
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    formats = FigureCanvasBase.get_supported_filetypes()
+    if ext[1:] not in formats:
+        raise _UsageError(command, f"--plot: cannot write {ext!r} figures (supported: {', '.join(sorted(formats))})")
+    return target
+
+
+def _plot_target(args: argparse.Namespace, name: str) -> str | None:
+    return _resolve_plot(args, "aes simulate", name)
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
@@ -325,32 +488,42 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     if args.compare_modes:
         if args.mode:
             raise _UsageError("aes simulate", "--mode and --compare-modes exclude each other")
-        results = simulate_modes(scenario, baseline=not args.no_baseline)
+        if args.csv is not None:
+            raise _UsageError("aes simulate", "--csv writes one run; it does not apply to --compare-modes")
         plot = _plot_target(args, f"{scenario.name}-modes")
+        with _Progress(f"running {scenario.name} in three modes", enabled=not args.json):
+            results = simulate_modes(scenario, baseline=not args.no_baseline)
         if plot:
             from aes.plot_sim import save_modes_png
 
             save_modes_png(plot, results)
         modes = {m: r.metrics() for m, r in results.items()}
         if args.json:
-            print(json.dumps({"scenario": scenario.name, "modes": modes, "plot": plot}, allow_nan=False))
+            print(_dumps({"scenario": scenario.name, "modes": modes, "plot": plot}))
         else:
             _print_modes_table(scenario.name, modes, plot)
-        return 0
+        collided = any(m["collision"] for m in modes.values())
+        return EXIT_COLLISION if args.fail_on_collision and collided else 0
 
-    result = simulate(scenario, mode=args.mode, baseline=not args.no_baseline)
-    plot = _plot_target(args, result.scenario.name)
+    plot = _plot_target(args, scenario.name)
+    if args.csv is not None and not str(args.csv).strip():
+        raise _UsageError("aes simulate", "--csv: expected a file name, got an empty string")
+    with _Progress(f"running {scenario.name}", enabled=not args.json):
+        result = simulate(scenario, mode=args.mode, baseline=not args.no_baseline)
     if plot:
         from aes.plot_sim import save_figure_set
 
         save_figure_set(plot, result)
+    if args.csv:
+        result.to_csv(args.csv)
     metrics = result.metrics()
     metrics["plot"] = plot
+    metrics["csv"] = args.csv
     if args.json:
-        print(json.dumps(metrics, allow_nan=False))
+        print(_dumps(metrics))
     else:
         _print_simulation(metrics)
-    return 0
+    return EXIT_COLLISION if args.fail_on_collision and metrics["collision"] else 0
 
 
 def _parse_params(items: list[str]) -> dict[str, str]:
@@ -405,6 +578,14 @@ def _print_simulation(m: dict[str, Any]) -> None:
             f"{m['max_deceleration_mps2']:.2f} m/s^2, road departure {m['max_road_departure_m']:.3f} m",
         )
     )
+    if m.get("dropped_targets_max"):
+        rows.append(
+            (
+                "sensing",
+                f"up to {m['dropped_targets_max']} sensed object(s) a cycle did not fit the AES's "
+                f"{aes.Target.MAX_TARGETS} targets and were dropped ({m['dropped_target_cycles']} cycle(s))",
+            )
+        )
     if m["aeb_baseline_collision"] is not None:
         aeb = (
             f"COLLISION at {_fmt(m['aeb_baseline_impact_speed_mps'], 'm/s', 2)}"
@@ -414,6 +595,8 @@ def _print_simulation(m: dict[str, Any]) -> None:
         rows.append(("AEB baseline", aeb))
     if m["plot"]:
         rows.append(("figures", m["plot"]))
+    if m.get("csv"):
+        rows.append(("channels", m["csv"]))
     width = max(len(k) for k, _ in rows)
     for key, value in rows:
         print(f"{key:<{width}}  {value}")
@@ -441,6 +624,11 @@ def _add_scenarios_parser(subparsers: Any) -> None:
         description="List the built-in closed-loop scenarios (run one with 'aes simulate NAME').",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a list")
+    p.add_argument(
+        "--show",
+        metavar="NAME",
+        help="print the TOML of catalog scenario NAME (a template: aes scenarios --show NAME > my.toml)",
+    )
     p.set_defaults(func=_cmd_scenarios)
 
 
@@ -448,8 +636,18 @@ def _cmd_scenarios(args: argparse.Namespace) -> int:
     from aes.simulation import DEFAULT_SCENARIO, scenarios
 
     catalog = scenarios()
+    if args.show is not None:
+        names = [n for n, _ in catalog]
+        if args.show not in names:
+            raise _UsageError("aes scenarios", f"--show: no catalog scenario {args.show!r} (one of {', '.join(names)})")
+        text = aes.Scenario.from_catalog(args.show).toml
+        if args.json:
+            print(_dumps({"name": args.show, "toml": text}))
+        else:
+            sys.stdout.write(text if text.endswith("\n") else text + "\n")
+        return 0
     if args.json:
-        print(json.dumps({"default": DEFAULT_SCENARIO, "scenarios": [{"name": n, "description": d} for n, d in catalog]}))
+        print(_dumps({"default": DEFAULT_SCENARIO, "scenarios": [{"name": n, "description": d} for n, d in catalog]}))
         return 0
     width = max(len(n) for n, _ in catalog)
     for name, description in catalog:
@@ -527,7 +725,7 @@ def _cmd_ncap(args: argparse.Namespace) -> int:
 
         write_outputs(args.out, document)
     if args.json:
-        print(json.dumps(document, allow_nan=False))
+        print(_dumps(document))
         return 0
     from aes.openscenario.report import text_report
 

@@ -153,7 +153,8 @@ def plot_path_set(
     ax.set_xlabel("x along the road at t0 [m]")
     ax.set_ylabel("y, left positive [m] (stretched)")
     ax.grid(True, linewidth=0.3)
-    ax.legend(loc="best", fontsize="small")
+    # Outside the axes, right of them: never over the ego or the paths.
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize="small")
 
 
 def save_path_set_png(
@@ -297,7 +298,8 @@ def plot_evaluated_path_set(
     ax.set_xlabel("x along the road at t0 [m]")
     ax.set_ylabel("y, left positive [m] (stretched)")
     ax.grid(True, linewidth=0.3)
-    ax.legend(loc="best", fontsize="small")
+    # Outside the axes, right of them: never over the ego or the paths.
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize="small")
     return categories
 
 

@@ -14,6 +14,14 @@ session alone.
   relative to the active path, the AES state, TTC (and TTE) over time.
 - :func:`plot_inputs` (Fig. sim3): yaw rate, road-wheel angle, the four
   brake torques.
+- :func:`plot_dynamics`: speed, deceleration and lateral acceleration, and
+  the distance to the closest target, of the AES run and the AEB-only
+  baseline over the same time axis.
+
+Every top view uses one lateral stretch, :data:`TOP_VIEW_LATERAL_SCALE`, so
+that the figures of different runs compare. Time axes show the run's own
+clock (t = 0 at the start of the run) from 1 s before the trigger (or the
+closest approach); the axis label says where they start.
 - :func:`plot_modes_xy` (the experiment's X–Y figure): the rear-axle centre
   of the three control modes from the initiation, markers at 1, 2 and 3 s
   and at the end of the manoeuvre, lane edges as vertical dashed lines.
@@ -32,7 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from aes.plot import body_outline_xy, road_to_xy
-from aes.simulation import STATE_NAMES, SimulationResult
+from aes.simulation import _IN_REGULATION, STATE_NAMES, SimulationResult
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.axes import Axes
@@ -41,12 +49,14 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 __all__ = [
     "figure_set",
     "lane_lines",
+    "plot_dynamics",
     "plot_inputs",
     "plot_modes_xy",
     "plot_path_states",
     "plot_top_view",
     "save_figure_set",
     "save_figures",
+    "save_dynamics",
     "save_inputs",
     "save_path_states",
     "save_top_view",
@@ -55,6 +65,11 @@ __all__ = [
 
 #: Spacing of the body and target outlines in the top view, s.
 OUTLINE_EVERY_S = 0.5
+#: Lateral stretch of every closed-loop top view (y drawn this many times
+#: larger than x): one value for all runs so that figures compare.
+TOP_VIEW_LATERAL_SCALE = 2.5
+#: Spacing of the time labels of a target in the top view, s.
+TIME_LABEL_EVERY_S = 1.0
 #: TTC values above this are drawn at the top of the TTC axis (as "∞"), s.
 TTC_AXIS_MAX_S = 3.0
 #: Marker of the lateral displacement 1, 2, 3 s after the initiation (the
@@ -97,6 +112,15 @@ def _time_window(result: SimulationResult) -> tuple[float, float]:
         else:
             t0 = float(t[0]) + 1.0
     return max(float(t[0]), t0 - 1.0), float(t[-1])
+
+
+def _time_label(result: SimulationResult, window: tuple[float, float]) -> str:
+    """The x-axis label of the time panels: the run's clock, and why it
+    starts where it does."""
+    if window[0] <= float(result.time_s[0]) + 1e-9:
+        return "time since the start of the run [s]"
+    anchor = "the trigger" if result.activation_time_s is not None else "the closest approach"
+    return f"time since the start of the run [s] (shown from {window[0]:.2f} s: 1 s before {anchor})"
 
 
 def _mask(result: SimulationResult, window: tuple[float, float]) -> NDArray[np.bool_]:
@@ -143,9 +167,14 @@ def lane_lines(scenario: Any, *, include_edges: bool = True) -> list[float]:
 def plot_top_view(ax: Axes, result: SimulationResult, *, plan: int = 0, lateral_scale: float | None = None) -> None:
     """Paper Fig. sim1 on ``ax`` (see the module docs).
 
-    ``plan`` selects which recorded path set is drawn (0: the trigger; then
-    the replans). ``lateral_scale`` stretches y (default: chosen so that the
-    view stays readable; printed in the axis label when ≠ 1).
+    ``plan`` selects which recorded path set is drawn in full (0: the
+    trigger; then the replans); the paths selected at the other events
+    (replans, abort) are drawn too. ``lateral_scale`` stretches y (default
+    :data:`TOP_VIEW_LATERAL_SCALE`; printed in the axis label when ≠ 1). The
+    axes keep their box and widen the data limits to the stretch, so the view
+    fills its place in the figure. The targets' time labels sit below the
+    road's right edge, outside the drivable space the paths stay in, with a
+    leader to the box they label.
     """
     from aes.plot import CATEGORY_STYLE
 
@@ -203,6 +232,16 @@ def plot_top_view(ax: Axes, result: SimulationResult, *, plan: int = 0, lateral_
             ax.plot(px, py, color=color, linestyle=style, linewidth=width, label=None if label in seen_labels else label, zorder=3 if category == "selected" else 2)
             seen_labels.add(label)
 
+    # The paths the AES switched to at the other events (replans, abort).
+    event_style = {"trigger": ("tab:blue", (0, (4, 2))), "replan": ("tab:cyan", "-"), "abort": ("black", (0, (1, 1)))}
+    for n, other in enumerate(plans):
+        if n == plan or other.selected is None:
+            continue
+        px, py, _ = other.world_samples(other.selected)
+        color, style = event_style.get(other.kind, ("0.3", "-"))
+        ax.plot(px, py, color=color, linestyle=style, linewidth=2.0, zorder=4, label=f"path selected at the {other.kind} (t = {other.time_s:.2f} s)")
+        x_hi = max(x_hi, float(np.max(px)) + 5.0)
+
     # AEB baseline.
     if result.baseline is not None:
         b = result.baseline
@@ -226,14 +265,39 @@ def plot_top_view(ax: Axes, result: SimulationResult, *, plan: int = 0, lateral_
         ax.plot([ex[ka]], [ey[ka]], marker="*", color="gold", markeredgecolor="black", markersize=13, linestyle="none", zorder=5, label=f"trigger, t = {t_act:.2f} s")
 
     # Targets: true box every OUTLINE_EVERY_S, where they were seen.
+    y_lo = right - 1.5
+    if sc.obstacles:
+        y_lo = min(y_lo, min(float(o["d_m"]) - 0.5 * float(o["width_m"]) for o in sc.obstacles) - 0.9)
+    label_y = y_lo + 0.35
+    label_gap_m = 0.035 * (x_hi - x_lo)
     for i, spec in enumerate(sc.targets):
         tx, ty = series[f"target{i}.true.x_m"], series[f"target{i}.true.y_m"]
         th = series[f"target{i}.true.heading_rad"]
         for n, r in enumerate(rows):
             outline = _rect_outline(float(tx[r]), float(ty[r]), float(th[r]), float(spec["length_m"]), float(spec["width_m"]))
             ax.plot(outline[:, 0], outline[:, 1], color="tab:orange", linewidth=1.2, label=f"{spec['label']} (true, every {OUTLINE_EVERY_S:g} s)" if n == 0 else None)
-            if n % 2 == 0:
-                ax.annotate(f"{result.time_s[r]:.1f} s", (float(tx[r]), float(ty[r])), xytext=(4, -9), textcoords="offset points", fontsize=6, color="tab:orange")
+        # Time labels every TIME_LABEL_EVERY_S in a row below the right road
+        # edge (no path or trajectory goes there), spread along x, each with
+        # a leader to its box.
+        label_x = -math.inf
+        for r in _sample_rows(result, TIME_LABEL_EVERY_S, window)[:-1]:
+            if not (x_lo <= float(tx[r]) <= x_hi):
+                continue
+            label_x = max(float(tx[r]), label_x + label_gap_m)
+            if label_x > x_hi - 0.5 * label_gap_m:
+                break
+            ax.annotate(
+                f"{result.time_s[r]:.1f} s",
+                (float(tx[r]), float(ty[r])),
+                xytext=(label_x, label_y),
+                textcoords="data",
+                fontsize=6,
+                color="tab:orange",
+                ha="center",
+                va="center",
+                arrowprops={"arrowstyle": "-", "color": "tab:orange", "linewidth": 0.4, "linestyle": ":", "shrinkA": 0, "shrinkB": 0},
+                zorder=1,
+            )
         sx, sy = result.seen_world_xy(i)
         seen = mask & np.isfinite(sx)
         if seen.any():
@@ -242,14 +306,14 @@ def plot_top_view(ax: Axes, result: SimulationResult, *, plan: int = 0, lateral_
             ax.plot(sx[idx], sy[idx], "x", color="tab:red", markersize=4, label=f"{spec['label']} as seen (every 0.1 s)")
 
     # Extent and scale.
-    y_lo, y_hi = right - 1.5, left + 1.0
-    if sc.obstacles:
-        y_lo = min(y_lo, min(float(o["d_m"]) - 0.5 * float(o["width_m"]) for o in sc.obstacles) - 0.5)
-    ax.set_xlim(x_lo, x_hi)
-    ax.set_ylim(y_lo, y_hi)
+    y_hi = left + 1.0
+    # auto=True: the fixed aspect may widen either range (adjustable
+    # "datalim"); nothing is added to the axes after this.
+    ax.set_xlim(x_lo, x_hi, auto=True)
+    ax.set_ylim(y_lo, y_hi, auto=True)
     if lateral_scale is None:
-        lateral_scale = max(1.0, 0.3 * (x_hi - x_lo) / (y_hi - y_lo))
-    ax.set_aspect(lateral_scale)
+        lateral_scale = TOP_VIEW_LATERAL_SCALE
+    ax.set_aspect(lateral_scale, adjustable="datalim")
     stretched = f" (stretched ×{lateral_scale:.1f})" if lateral_scale > 1.05 else ""
     ax.set_xlabel("X along the road [m]")
     ax.set_ylabel(f"Y, left positive [m]{stretched}")
@@ -267,29 +331,49 @@ def _vline(axes: list[Axes], t: float | None, label: str | None) -> None:
         ax.axvline(t, color="gold", linewidth=1.5, linestyle="-", label=label if n == 0 else None, zorder=0)
 
 
+def regulates(result: SimulationResult) -> bool:
+    """Whether the AES tracked a path (was in regulation) at any cycle: only
+    then do the path-error panels have anything to show."""
+    if "status.aes.state" not in result.series:
+        return False
+    return bool(np.any(result.series["status.aes.state"] == _IN_REGULATION))
+
+
+def path_state_panels(result: SimulationResult) -> int:
+    """How many axes :func:`plot_path_states` draws for ``result``: 4 (y_e,
+    ψ_e, state, TTC), or 2 (state, TTC) when the AES never regulated."""
+    return 4 if regulates(result) else 2
+
+
 def plot_path_states(axes: list[Axes], result: SimulationResult) -> None:
     """Paper Fig. sim2 on four axes: y_e, ψ_e relative to the active path, the
-    AES state, and TTC / TTE over time."""
+    AES state, and TTC / TTE over time; on two axes (state, TTC) the run
+    never regulated and has no path errors (:func:`path_state_panels`)."""
     series = result.series
     window = _time_window(result)
     mask = _mask(result, window)
     t = result.time_s[mask]
     state = series["status.aes.state"][mask] if "status.aes.state" in series else np.full(t.shape, np.nan)
-    regulating = state == 4
-    ax_ye, ax_pe, ax_state, ax_ttc = axes
-
-    ye = np.where(regulating, series["status.aes.lateral_error_m"][mask], np.nan)
-    pe = np.where(regulating, series["status.aes.heading_error_rad"][mask], np.nan)
-    ax_ye.plot(t, ye, color="tab:blue")
-    ax_ye.set_ylabel("y_e [m]")
-    peak = np.nanmax(np.abs(ye)) if regulating.any() else float("nan")
-    ax_ye.set_title(
-        f"lateral error to the active path (max |y_e| = {peak:.3f} m)" if np.isfinite(peak) else "lateral error to the active path (never regulating)",
-        fontsize="small",
-    )
-    ax_pe.plot(t, pe, color="tab:green")
-    ax_pe.set_ylabel("ψ_e [rad]")
-    ax_pe.set_title("heading error to the active path", fontsize="small")
+    regulating = state == _IN_REGULATION
+    if len(axes) == 4:
+        ax_ye, ax_pe, ax_state, ax_ttc = axes
+        ye = np.where(regulating, series["status.aes.lateral_error_m"][mask], np.nan)
+        pe = np.where(regulating, series["status.aes.heading_error_rad"][mask], np.nan)
+        ax_ye.plot(t, ye, color="tab:blue")
+        ax_ye.set_ylabel("y_e [m]")
+        peak = np.nanmax(np.abs(ye)) if regulating.any() else float("nan")
+        ax_ye.set_title(
+            f"lateral error to the active path (max |y_e| = {peak:.3f} m)" if np.isfinite(peak) else "lateral error to the active path (never regulating)",
+            fontsize="small",
+        )
+        ax_pe.plot(t, pe, color="tab:green")
+        ax_pe.set_ylabel("ψ_e [rad]")
+        ax_pe.set_title("heading error to the active path", fontsize="small")
+    elif len(axes) == 2:
+        ax_state, ax_ttc = axes
+        ax_state.set_title("AES state (it never regulated: no path errors to show)", fontsize="small")
+    else:
+        raise ValueError(f"axes: expected 4 or 2 axes, got {len(axes)}")
 
     ax_state.step(t, state, where="post", color="black")
     ax_state.set_yticks(list(STATE_NAMES), [STATE_NAMES[c].replace("_", " ") for c in STATE_NAMES], fontsize="x-small")
@@ -315,7 +399,7 @@ def plot_path_states(axes: list[Axes], result: SimulationResult) -> None:
     for ax in axes:
         ax.grid(True, linewidth=0.3)
         ax.set_xlim(*window)
-    axes[-1].set_xlabel("time [s]")
+    axes[-1].set_xlabel(_time_label(result, window))
 
 
 def plot_inputs(axes: list[Axes], result: SimulationResult) -> None:
@@ -341,7 +425,54 @@ def plot_inputs(axes: list[Axes], result: SimulationResult) -> None:
     for ax in axes:
         ax.grid(True, linewidth=0.3)
         ax.set_xlim(*window)
-    axes[-1].set_xlabel("time [s]")
+    axes[-1].set_xlabel(_time_label(result, window))
+
+
+def plot_dynamics(axes: list[Axes], result: SimulationResult) -> None:
+    """Three axes over the same time window, the AES run (solid) against the
+    AEB-only baseline (dashed) when it was run: speed; deceleration −a_x
+    and lateral acceleration a_y (vehicle frame); distance to the target
+    that came closest (0 at contact)."""
+    series = result.series
+    window = _time_window(result)
+    mask = _mask(result, window)
+    t = result.time_s[mask]
+    base = result.baseline
+    bmask = _mask(base, window) if base is not None else None
+    ax_v, ax_a, ax_d = axes
+    ax_v.plot(t, series["ego.speed_mps"][mask], color="tab:blue", label="AES")
+    ax_a.plot(t, -series["ego.ax_mps2"][mask], color="tab:red", label="deceleration −a_x, AES")
+    ax_a.plot(t, series["ego.ay_mps2"][mask], color="tab:green", label="lateral acceleration a_y, AES")
+    closest = result.closest_target()
+    if closest is not None:
+        label = result.scenario.targets[closest]["label"]
+        ax_d.plot(t, series[f"target{closest}.distance_m"][mask], color="tab:blue", label="AES")
+        ax_d.set_ylabel(f"distance to the\n{label} [m]")
+    else:
+        ax_d.set_ylabel("distance [m]")
+        ax_d.set_title("no targets", fontsize="small")
+    if base is not None and bmask is not None:
+        bt = base.time_s[bmask]
+        bs = base.series
+        ax_v.plot(bt, bs["ego.speed_mps"][bmask], color="tab:purple", linestyle="--", label="AEB only")
+        ax_a.plot(bt, -bs["ego.ax_mps2"][bmask], color="tab:purple", linestyle="--", label="deceleration −a_x, AEB only")
+        ax_a.plot(bt, bs["ego.ay_mps2"][bmask], color="tab:olive", linestyle="--", label="lateral acceleration a_y, AEB only")
+        if closest is not None:
+            ax_d.plot(bt, bs[f"target{closest}.distance_m"][bmask], color="tab:purple", linestyle="--", label="AEB only")
+        if base.summary["collision"]:
+            tc = float(base.time_s[-1])
+            for ax in axes:
+                ax.axvline(tc, color="tab:purple", linewidth=0.8, linestyle=":", label="AEB only: contact" if ax is ax_v else None)
+    ax_v.set_ylabel("speed [m/s]")
+    ax_v.set_title("AES (solid) against the AEB-only car (dashed)" if base is not None else "AES run (no baseline)", fontsize="small")
+    ax_a.set_ylabel("acceleration [m/s²]")
+    ax_d.set_ylim(bottom=0.0)
+    for ax in axes:
+        ax.grid(True, linewidth=0.3)
+        ax.set_xlim(*window)
+        ax.legend(loc="upper right", fontsize="x-small", ncol=2)
+    _vline(list(axes), result.activation_time_s, None)
+    axes[-1].set_xlabel(_time_label(result, window))
 
 
 def _title(result: SimulationResult) -> str:
@@ -358,21 +489,41 @@ def _title(result: SimulationResult) -> str:
 
 
 def figure_set(result: SimulationResult) -> Figure:
-    """The three figures of the paper for one run, stacked on one canvas."""
-    figure = _new_figure(12.0, 18.0)
-    # Row 1 is left empty for the top view's legend.
-    grid = figure.add_gridspec(9, 1, height_ratios=[3.4, 0.9, 1, 1, 1, 1, 1, 1, 1], hspace=0.55)
-    plot_top_view(figure.add_subplot(grid[0]), result)
-    axes_b = [figure.add_subplot(grid[i]) for i in (2, 3, 4, 5)]
+    """The three figures of the paper for one run and :func:`plot_dynamics`,
+    stacked on one canvas (no path-error panels when the AES never
+    regulated)."""
+    n_states = path_state_panels(result)
+    n_rows = n_states + 3 + 3
+    figure = _new_figure(12.0, 6.0 + 1.5 * n_rows)
+    # Row 1 holds the top view's legend, as high as its rows need.
+    grid = figure.add_gridspec(2 + n_rows, 1, height_ratios=[3.4, 1.0] + [1.0] * n_rows, hspace=0.75)
+    top = figure.add_subplot(grid[0])
+    plot_top_view(top, result)
+    handles, labels = top.get_legend_handles_labels()
+    legend = top.get_legend()
+    if legend is not None:
+        legend.remove()
+    band = figure.add_subplot(grid[1])
+    band.axis("off")
+    ncol = 4
+    band.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 1.0), ncol=ncol, fontsize="x-small", frameon=False, borderaxespad=0.0)
+    legend_rows = -(-len(labels) // ncol)
+    grid.set_height_ratios([3.4, 0.12 * legend_rows] + [1.0] * n_rows)
+    rows = iter(range(2, 2 + n_rows))
+    axes_b = [figure.add_subplot(grid[next(rows)]) for _ in range(n_states)]
     for ax in axes_b[1:]:
         ax.sharex(axes_b[0])
     plot_path_states(axes_b, result)
-    axes_c = [figure.add_subplot(grid[i]) for i in (6, 7, 8)]
+    axes_c = [figure.add_subplot(grid[next(rows)]) for _ in range(3)]
     for ax in axes_c:
         ax.sharex(axes_b[0])
     plot_inputs(axes_c, result)
+    axes_d = [figure.add_subplot(grid[next(rows)]) for _ in range(3)]
+    for ax in axes_d:
+        ax.sharex(axes_b[0])
+    plot_dynamics(axes_d, result)
     figure.suptitle(_title(result), fontsize="medium")
-    figure.subplots_adjust(left=0.08, right=0.98, top=0.96, bottom=0.04)
+    figure.subplots_adjust(left=0.08, right=0.98, top=0.97, bottom=0.03)
     return figure
 
 
@@ -384,23 +535,32 @@ def save_figure_set(filename: str | os.PathLike[str], result: SimulationResult, 
 def save_top_view(filename: str | os.PathLike[str], result: SimulationResult, *, plan: int = 0, dpi: int = 110) -> None:
     """Writes :func:`plot_top_view` (path set ``plan``) to a PNG."""
     figure = _new_figure(12.0, 6.0)
-    plot_top_view(figure.add_subplot(1, 1, 1), result, plan=plan)
+    ax = figure.add_subplot(1, 1, 1)
+    plot_top_view(ax, result, plan=plan)
+    # The legend at the bottom of the figure, the axes down to just above it.
+    handles, labels = ax.get_legend_handles_labels()
+    legend = ax.get_legend()
+    if legend is not None:
+        legend.remove()
+    figure.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 0.01), ncol=4, fontsize="x-small", frameon=False)
+    bottom = 0.11 + 0.028 * -(-len(labels) // 4)
     title = _title(result)
     if 0 < plan < len(result.plans):
         p = result.plans[plan]
         title += f" — path set of the {p.kind} at t = {p.time_s:.2f} s"
     figure.suptitle(title, fontsize="medium")
-    figure.subplots_adjust(left=0.07, right=0.98, top=0.93, bottom=0.27)
+    figure.subplots_adjust(left=0.07, right=0.98, top=0.93, bottom=bottom)
     figure.savefig(os.fspath(filename), dpi=dpi)
 
 
 def save_path_states(filename: str | os.PathLike[str], result: SimulationResult, *, dpi: int = 110) -> None:
     """Writes :func:`plot_path_states` to a PNG."""
-    figure = _new_figure(10.0, 8.0)
-    axes = list(figure.subplots(4, 1, sharex=True))
+    n = path_state_panels(result)
+    figure = _new_figure(10.0, 2.0 * n)
+    axes = list(figure.subplots(n, 1, sharex=True))
     plot_path_states(axes, result)
     figure.suptitle(f"{result.scenario.name}: states relative to the path, AES state, TTC", fontsize="medium")
-    figure.subplots_adjust(left=0.12, right=0.97, top=0.92, bottom=0.07, hspace=0.45)
+    figure.subplots_adjust(left=0.12, right=0.97, top=1.0 - 0.32 / n, bottom=0.28 / n, hspace=0.45)
     figure.savefig(os.fspath(filename), dpi=dpi)
 
 
@@ -414,14 +574,26 @@ def save_inputs(filename: str | os.PathLike[str], result: SimulationResult, *, d
     figure.savefig(os.fspath(filename), dpi=dpi)
 
 
+def save_dynamics(filename: str | os.PathLike[str], result: SimulationResult, *, dpi: int = 110) -> None:
+    """Writes :func:`plot_dynamics` to a PNG."""
+    figure = _new_figure(10.0, 6.5)
+    axes = list(figure.subplots(3, 1, sharex=True))
+    plot_dynamics(axes, result)
+    figure.suptitle(f"{result.scenario.name}: speed, accelerations, distance (AES and AEB only)", fontsize="medium")
+    figure.subplots_adjust(left=0.12, right=0.97, top=0.92, bottom=0.08, hspace=0.3)
+    figure.savefig(os.fspath(filename), dpi=dpi)
+
+
 def save_figures(prefix: str | os.PathLike[str], result: SimulationResult, *, dpi: int = 110) -> list[str]:
-    """Writes the three figures as separate PNGs ``<prefix>-top.png``,
-    ``<prefix>-states.png``, ``<prefix>-inputs.png``; returns the names."""
+    """Writes the figures as separate PNGs ``<prefix>-top.png``,
+    ``<prefix>-states.png``, ``<prefix>-inputs.png``,
+    ``<prefix>-dynamics.png``; returns the names."""
     prefix = os.fspath(prefix)
-    names = [f"{prefix}-top.png", f"{prefix}-states.png", f"{prefix}-inputs.png"]
+    names = [f"{prefix}-top.png", f"{prefix}-states.png", f"{prefix}-inputs.png", f"{prefix}-dynamics.png"]
     save_top_view(names[0], result, dpi=dpi)
     save_path_states(names[1], result, dpi=dpi)
     save_inputs(names[2], result, dpi=dpi)
+    save_dynamics(names[3], result, dpi=dpi)
     return names
 
 

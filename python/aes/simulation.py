@@ -333,6 +333,46 @@ class SimulationResult:
         last = start + int(finite[-1])
         return float(t[last + 1]) if last + 1 < len(t) else None
 
+    # ------------------------------------------------------------ tables
+
+    def to_dataframe(self) -> Any:
+        """The channels as a ``pandas.DataFrame``: one column per channel
+        (``series.columns`` order, units in the names), one row per
+        controller cycle plus the final state; NaN where a channel has no
+        value. Needs pandas (``pip install pandas``); ImportError otherwise."""
+        try:
+            import pandas as pd
+        except ImportError as err:
+            raise ImportError(
+                "SimulationResult.to_dataframe needs pandas, which is not installed "
+                "(pip install pandas); result.series gives the same channels as numpy arrays"
+            ) from err
+        return pd.DataFrame({name: np.array(self.series[name]) for name in self.series.columns})
+
+    def to_csv(self, path: str | os.PathLike[str]) -> None:
+        """Writes every channel to ``path`` as CSV (no pandas needed): a
+        header of channel names (``series.columns`` order), one row per
+        controller cycle plus the final state; floats as ``repr`` (round
+        trip exact), NaN as ``nan``, ∞ as ``inf``."""
+        columns = self.series.columns
+        table = np.column_stack([self.series[c] for c in columns]) if columns else np.empty((0, 0))
+        with open(os.fspath(path), "w", encoding="utf-8", newline="") as out:
+            out.write(",".join(columns) + "\n")
+            for row in table:
+                out.write(",".join(repr(float(v)) for v in row) + "\n")
+
+    def dropped_targets(self) -> tuple[int, int]:
+        """Sensed objects that did not fit the AES's ``Target.MAX_TARGETS``
+        targets: (most in one cycle, cycles with any), from the
+        ``status.aes.adapter_dropped`` and ``status.monitor.dropped``
+        channels (0, 0 when neither was logged)."""
+        per_cycle = np.zeros(self.series.rows)
+        for name in ("status.aes.adapter_dropped", "status.monitor.dropped"):
+            if name in self.series:
+                per_cycle = np.maximum(per_cycle, np.nan_to_num(self.series[name]))
+        per_cycle = per_cycle[:-1] if per_cycle.size else per_cycle  # the final row repeats the last cycle
+        return int(per_cycle.max(initial=0.0)), int(np.count_nonzero(per_cycle > 0))
+
     # ----------------------------------------------------------- metrics
 
     def metrics(self) -> dict[str, Any]:
@@ -353,6 +393,9 @@ class SimulationResult:
         doc["aeb_baseline_activation_time_s"] = (
             None if base is None else _finite_or_none(base.summary["activation_time_s"])
         )
+        most, cycles = self.dropped_targets()
+        doc.setdefault("dropped_targets_max", most)
+        doc.setdefault("dropped_target_cycles", cycles)
         return doc
 
     def __repr__(self) -> str:
