@@ -19,14 +19,15 @@
 //! `status.monitor.dropped`. This file only converts: arguments in, arrays
 //! and dicts out.
 //!
-//! Errors (the one place where `SimError` becomes a Python exception):
+//! Errors (`crate::error::sim_error`, the one place where `SimError` becomes
+//! a Python exception):
 //! scenario errors → `InputError` naming the field as the TOML spells it
 //! (`ego.speed_mps`) and the file; an unknown catalog name → `InputError`
 //! (field `scenario`) listing the names; an unreadable file → `OSError`.
 
 use std::fs;
-use std::io;
-use std::path::{Path as FsPath, PathBuf};
+
+use std::path::PathBuf;
 
 use aes_core::control::ControlMode;
 use aes_core::path::Side;
@@ -39,83 +40,28 @@ use aes_sim::{
     SimResult,
 };
 use numpy::PyArray1;
-use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 
 use crate::config::path_arg;
 use crate::control::mode_arg;
-use crate::error::{input_error, type_error};
+use crate::error::{input_error, io_error, sim_error, type_error};
 use crate::path::PyPath;
 use crate::tuning::PyTuning;
 use crate::vehicle::PyVehicle;
-
-// ------------------------------------------------------------------ errors
-
-/// Names of the catalog scenarios, comma-separated.
-fn catalog_names() -> String {
-    catalog::catalog()
-        .iter()
-        .map(|(n, _)| *n)
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// Converts a simulator error (see the module docs).
-pub fn sim_error(err: &SimError) -> PyErr {
-    match err {
-        SimError::Scenario {
-            file,
-            field,
-            message,
-        } => {
-            // An empty field is the document itself (a TOML syntax error
-            // before any key): named `toml`, as for the configuration files.
-            let field = if field.is_empty() { "toml" } else { field };
-            input_error(field, message, Some(FsPath::new(file)))
-        }
-        SimError::UnknownScenario { name } => input_error(
-            "scenario",
-            &format!(
-                "unknown scenario `{name}`: give a .toml file or one of {}",
-                catalog_names()
-            ),
-            None,
-        ),
-        SimError::Config { field, message } => {
-            let rule = message
-                .strip_prefix(field.as_str())
-                .and_then(|rest| rest.strip_prefix(": "))
-                .unwrap_or(message);
-            input_error(field, rule, None)
-        }
-        SimError::Io { file, message } => PyOSError::new_err(format!("{file}: {message}")),
-        other => input_error("scenario", &other.to_string(), None),
-    }
-}
-
-/// An `OSError(errno, strerror, filename)` (Python picks the errno's
-/// subclass, e.g. `FileNotFoundError`).
-fn io_error(path: &FsPath, err: &io::Error) -> PyErr {
-    let filename = path.display().to_string();
-    match err.raw_os_error() {
-        Some(errno) => {
-            let text = err.to_string();
-            let strerror = text.split(" (os error").next().unwrap_or(&text).to_owned();
-            PyOSError::new_err((errno, strerror, filename))
-        }
-        None if err.kind() == io::ErrorKind::InvalidData => {
-            input_error("toml", "the file is not valid UTF-8", Some(path))
-        }
-        None => PyOSError::new_err(format!("{filename}: {err}")),
-    }
-}
 
 // ---------------------------------------------------------------- scenario
 
 /// A closed-loop scenario (paper §V): road, ego, driver, sensor, plant,
 /// targets, static obstacles, control mode and timing, parsed strictly
-/// and validated (`docs/scenarios.md`).
+/// and validated (``docs/scenarios.md``). Immutable.
+///
+/// Raises:
+///     InputError: a missing field, a value of the wrong type (``"20 km/h"``
+///         for ``ego.speed_mps``), an unknown field or a value out of range;
+///         ``field`` is the dotted path as the TOML spells it and ``path``
+///         the file.
+#[pyo3_stub_gen::derive::gen_stub_pyclass]
 #[pyclass(name = "Scenario", module = "aes._core", frozen)]
 #[derive(Clone)]
 pub struct PyScenario {
@@ -141,9 +87,31 @@ impl PyScenario {
     }
 }
 
+// `Scenario.from_openscenario` is defined by the Python package
+// (`aes.openscenario`, set on the class when `aes` is imported); its stub
+// lives here with the class.
+pyo3_stub_gen::inventory::submit! {
+    pyo3_stub_gen::derive::gen_methods_from_python! {
+        r#"
+        import collections.abc
+        import os
+        class PyScenario:
+            @staticmethod
+            def from_openscenario(path: str | os.PathLike[str], parameters: collections.abc.Mapping[str, object] | None = None) -> Scenario:
+                """Imports an ASAM OpenSCENARIO XML base scenario (``docs/ncap.md``);
+                ``parameters`` replace its declared values. Refusals raise
+                ``aes.openscenario.OpenScenarioError`` (a ValueError) naming the
+                file, line and element or parameter. (Defined by the ``aes``
+                package, in Python.)"""
+        "#
+    }
+}
+
+#[pyo3_stub_gen::derive::gen_stub_pymethods]
 #[pymethods]
 impl PyScenario {
-    /// A scenario of the built-in catalog (`scenario_catalog()`).
+    /// A built-in scenario (see :func:`scenario_catalog`); an unknown name
+    /// raises InputError (field ``scenario``) listing the names.
     #[staticmethod]
     fn from_catalog(name: &Bound<'_, PyAny>) -> PyResult<Self> {
         let name = name
@@ -155,14 +123,18 @@ impl PyScenario {
         Self::parse(text, &format!("scenarios/{name}.toml"), false)
     }
 
-    /// Reads a scenario file; errors name the file and the field.
+    /// Reads a scenario file (OSError when it cannot be read).
     #[staticmethod]
-    fn from_toml(#[pyo3(from_py_with = path_arg)] path: PathBuf) -> PyResult<Self> {
+    fn from_toml(
+        #[pyo3(from_py_with = path_arg)]
+        #[gen_stub(override_type(type_repr = "str | os.PathLike[str]", imports = ("os",)))]
+        path: PathBuf,
+    ) -> PyResult<Self> {
         let text = fs::read_to_string(&path).map_err(|e| io_error(&path, &e))?;
         Self::parse(&text, &path.display().to_string(), true)
     }
 
-    /// Parses a scenario document; `file` names it in errors.
+    /// Parses a scenario document; ``file`` names it in errors.
     #[staticmethod]
     #[pyo3(signature = (text, *, file = "<string>"))]
     fn from_toml_str(text: &Bound<'_, PyAny>, file: &str) -> PyResult<Self> {
@@ -174,10 +146,14 @@ impl PyScenario {
         Self::parse(&text, file, false)
     }
 
-    /// The same scenario with another control mode (`"steering"`,
-    /// `"braking"` or `"combined"`); its `toml` has `control_mode` replaced
-    /// (`aes_sim::scenario::toml_with_control_mode`, comments kept).
-    fn with_mode(&self, #[pyo3(from_py_with = mode_arg)] mode: ControlMode) -> Self {
+    /// The same scenario with another control mode; its ``toml`` has the
+    /// top-level ``control_mode`` replaced (comments kept).
+    fn with_mode(
+        &self,
+        #[pyo3(from_py_with = mode_arg)]
+        #[gen_stub(override_type(type_repr = "typing.Literal['steering', 'braking', 'combined']", imports = ("typing",)))]
+        mode: ControlMode,
+    ) -> Self {
         Self {
             inner: self.inner.with_mode(mode),
             toml: toml_with_control_mode(&self.toml, mode),
@@ -206,6 +182,7 @@ impl PyScenario {
 
     /// How the AES may actuate: `"steering"`, `"braking"` or `"combined"`.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "typing.Literal['steering', 'braking', 'combined']", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn mode(&self) -> &'static str {
         self.inner.control_mode.as_str()
     }
@@ -261,6 +238,7 @@ impl PyScenario {
     /// `width_m`; kind defaults filled in) and the initial road position
     /// (`s_m`, `d_m`, `heading_rad` relative to the road), `speed_mps`.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.list[builtins.dict[builtins.str, typing.Any]]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn targets<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let list = PyList::empty(py);
         for t in &self.inner.targets {
@@ -283,6 +261,7 @@ impl PyScenario {
     /// `heading_rad` (relative to the road), `length_m`, `width_m`,
     /// `occludes`.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.list[builtins.dict[builtins.str, typing.Any]]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn obstacles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let list = PyList::empty(py);
         for o in &self.inner.obstacles {
@@ -303,6 +282,7 @@ impl PyScenario {
     /// edges from the reference line, m), `lane_width_m`,
     /// `curvature_per_m`, `friction_coefficient`.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, builtins.float]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn road<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let r = &self.inner.road;
         let d = PyDict::new(py);
@@ -334,8 +314,8 @@ impl PyScenario {
         &self.toml
     }
 
-    /// Every resolved field (defaults filled in, the vehicle and tuning in
-    /// full) as nested dicts and lists, keys as in the scenario format.
+    /// Every resolved field (defaults filled in) as nested dicts/lists.
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, typing.Any]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let value = toml::Value::try_from(&self.inner)
             .map_err(|e| input_error("scenario", &e.to_string(), None))?;
@@ -378,7 +358,8 @@ fn toml_to_py<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, 
     })
 }
 
-/// `[(name, description)]` of the built-in scenarios, in catalog order.
+/// ``[(name, description)]`` of the built-in scenarios, in catalog order.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 pub fn scenario_catalog() -> PyResult<Vec<(String, String)>> {
     catalog::catalog()
@@ -393,8 +374,8 @@ pub fn scenario_catalog() -> PyResult<Vec<(String, String)>> {
 
 // ------------------------------------------------------------------- runs
 
-/// One finished closed-loop run: every logged channel, the summary and —
-/// for the AES — the path sets of the trigger and of every replan.
+/// One finished closed-loop run (see :func:`run_scenario`).
+#[pyo3_stub_gen::derive::gen_stub_pyclass]
 #[pyclass(name = "SimulationRun", module = "aes._core", frozen)]
 pub struct PySimulationRun {
     controller: String,
@@ -406,18 +387,21 @@ pub struct PySimulationRun {
     rows: usize,
 }
 
+#[pyo3_stub_gen::derive::gen_stub_pymethods]
 #[pymethods]
 impl PySimulationRun {
     /// The AES state words in code order: the `status.aes.state` channel
     /// holds the index into this tuple (`aes_core::vocab`, `AesState::NAMES`).
     #[classattr]
     #[pyo3(name = "STATE_NAMES")]
+    #[gen_stub(override_return_type(type_repr = "tuple[typing.Literal['off', 'standby', 'monitoring', 'warning', 'in_regulation', 'aborted'], ...]", imports = ("typing",)))]
     fn state_names(py: Python<'_>) -> PyResult<Py<PyTuple>> {
         Ok(PyTuple::new(py, AesState::NAMES)?.unbind())
     }
 
     /// `"aes"`, `"aeb"` or `"none"`.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "typing.Literal['aes', 'aeb', 'none']", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn controller(&self) -> &str {
         &self.controller
     }
@@ -432,6 +416,7 @@ impl PySimulationRun {
     /// controller cycle plus the final state; NaN where a channel has no
     /// value).
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, numpy.typing.NDArray[numpy.float64]]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn series<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
         for (name, array) in self.columns.iter().zip(&self.arrays) {
@@ -442,6 +427,7 @@ impl PySimulationRun {
 
     /// A copy of the summary dict (see `aes-sim`'s `Summary`).
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, typing.Any]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         self.summary.bind(py).copy()
     }
@@ -449,6 +435,7 @@ impl PySimulationRun {
     /// A copy of the run's key figures (`aes_sim::metrics::RunMetrics`,
     /// keys as `aes simulate --json`; ∞ and "not applicable" as None).
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, typing.Any]", imports = ("builtins", "typing")))]
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         self.metrics.bind(py).copy()
     }
@@ -456,6 +443,7 @@ impl PySimulationRun {
     /// A new list of the path sets the AES acted on, one dict per event
     /// (`kind` "trigger", "replan" or "abort"); empty for other controllers.
     #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.list[builtins.dict[builtins.str, typing.Any]]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn plans<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let list = PyList::empty(py);
         for item in self.plans.bind(py).iter() {
@@ -634,14 +622,17 @@ fn scenario_arg(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
         .map_err(|_| type_error("scenario", "an aes.Scenario", obj))
 }
 
-/// Runs `scenario` to its end (the GIL released) with the AES (its mode is
-/// the scenario's), the AEB-only baseline (`[aeb]` of the scenario) or no
-/// intervention. Deterministic: the same scenario gives the same bits.
+/// Runs ``scenario`` to its end (GIL released) with the AES, the AEB-only
+/// baseline or no intervention. Deterministic: same scenario, same bits.
+#[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (scenario, *, controller = "aes"))]
 pub fn run_scenario(
     py: Python<'_>,
-    #[pyo3(from_py_with = scenario_arg)] scenario: Scenario,
+    #[pyo3(from_py_with = scenario_arg)]
+    #[gen_stub(override_type(type_repr = "Scenario", imports = ()))]
+    scenario: Scenario,
+    #[gen_stub(override_type(type_repr = "typing.Literal['aes', 'aeb', 'none']", imports = ("typing",)))]
     controller: &str,
 ) -> PyResult<PySimulationRun> {
     let controller = controller_arg(controller)?;
