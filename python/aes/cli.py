@@ -343,10 +343,15 @@ def _no_path_reason(vehicle: aes.Vehicle, tuning: aes.Tuning, inputs: dict[str, 
             f"plus tuning.lateral_margin_m ({need:.3g} m)"
         )
     road = abs(float(inputs["road_curvature_per_m"]))
-    if road >= 0.5 * float(cap.max_curvature_per_m):
+    if road >= float(cap.max_curvature_per_m):
         return (
-            f"road too curved: |--road-curvature-per-m| = {road:g} 1/m against the car's maximum "
+            f"road too curved: |--road-curvature-per-m| = {road:g} 1/m is beyond the car's maximum "
             f"curvature {cap.max_curvature_per_m:.3g} 1/m at this speed (scenario {inputs['scenario']})"
+        )
+    if road * cap.speed_mps * 2.0 > 0.5 * math.pi:
+        return (
+            f"road too curved: at {cap.speed_mps:.3g} m/s a road of curvature {road:g} 1/m turns by more "
+            "than pi/2 within 2 s, and the planner does not plan profiles along which it does"
         )
     return (
         "no path fits: every candidate leaves the drivable space (body plus "
