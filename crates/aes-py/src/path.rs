@@ -36,6 +36,10 @@ pub(crate) fn freeze<'py, T>(array: Bound<'py, T>) -> PyResult<Bound<'py, T>> {
     Ok(array)
 }
 
+/// The arguments of `Path._from_state`: side, breakpoint rows, initial
+/// heading, road curvature.
+type PathState = (&'static str, Vec<[f64; 3]>, f64, f64);
+
 /// One evasive (or reference) path: ten breakpoints t0…t9 of curvature and
 /// speed (paper §IV-B), sampled exactly, in the road-aligned frame at t0.
 #[pyo3_stub_gen::derive::gen_stub_pyclass]
@@ -102,6 +106,44 @@ impl PyPath {
         )
         .map_err(core_error)?;
         Ok(Self { inner })
+    }
+
+    /// Rebuilds a pickled path (see `__reduce__`): the arguments of
+    /// `from_breakpoints`, positional.
+    #[staticmethod]
+    #[gen_stub(skip)]
+    fn _from_state(
+        #[pyo3(from_py_with = side_arg)] side: Side,
+        breakpoints: &Bound<'_, PyAny>,
+        heading_rad: f64,
+        road_curvature_per_m: f64,
+    ) -> PyResult<Self> {
+        let rows = breakpoint_rows(breakpoints)?;
+        let inner = Path::from_breakpoints(side, rows, heading_rad, road_curvature_per_m)
+            .map_err(core_error)?;
+        Ok(Self { inner })
+    }
+
+    /// Pickling: the path is rebuilt from its breakpoints, initial heading
+    /// and road curvature (the same bits: the rest follows from them).
+    #[gen_stub(skip)]
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, PathState)> {
+        let restore = py.get_type::<Self>().getattr("_from_state")?;
+        let rows = self
+            .inner
+            .breakpoints()
+            .iter()
+            .map(|b| [b.time_s, b.curvature_per_m, b.speed_mps])
+            .collect();
+        Ok((
+            restore,
+            (
+                side_name(self.inner.side()),
+                rows,
+                self.inner.initial_heading_rad(),
+                self.inner.road_curvature_per_m(),
+            ),
+        ))
     }
 
     /// Side of the manoeuvre: `"left"` (+y) or `"right"` (−y).
