@@ -772,8 +772,6 @@ def _cmd_ncap(args: argparse.Namespace) -> int:
     return 0
 
 
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
 
 
 # ---------------------------------------------------------------- aes sweep
@@ -896,3 +894,7 @@ def _write_table(df: Any, path: str) -> None:
     else:
         df.to_csv(tmp, index=False)
     os.replace(tmp, path)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
