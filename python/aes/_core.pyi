@@ -240,6 +240,7 @@ class Tuning:
         extra_offset: bool = True,
         min_speed_mps: _Real = 2.0,
         lateral_accel_threshold: list[tuple[_Real, _Real]] = [(10.0, 9.0), (20.0, 8.0), (40.0, 6.0)],
+        max_friction_utilisation: _Real = 0.8,
         coarse_dt_s: _Real = 0.1,
         fine_dt_s: _Real = 0.01,
         safety_margin_m: _Real = 0.1,
@@ -247,10 +248,13 @@ class Tuning:
         cost_weight_longitudinal_accel: _Real = 0.5,
         cost_weight_proximity: _Real = 5.0,
         proximity_reference_distance_m: _Real = 1.0,
+        post_manoeuvre_horizon_s: _Real = 2.0,
         tte_factor: _Real = 0.5,
         trigger_margin_s: _Real = 0.1,
         warning_time_s: _Real = 0.6,
         max_target_range_m: _Real = 100.0,
+        handback_lateral_drift_m: _Real = 0.5,
+        stabilisation_decel_mps2: _Real = 4.0,
         controller_poles_per_s: tuple[_Real, _Real] = (-4.0, -5.0),
         brake_split_front: _Real = 0.6,
         combined_brake_share: _Real = 0.5,
@@ -273,6 +277,7 @@ class Tuning:
         extra_offset: bool = ...,
         min_speed_mps: _Real = ...,
         lateral_accel_threshold: list[tuple[_Real, _Real]] = ...,
+        max_friction_utilisation: _Real = ...,
         coarse_dt_s: _Real = ...,
         fine_dt_s: _Real = ...,
         safety_margin_m: _Real = ...,
@@ -280,10 +285,13 @@ class Tuning:
         cost_weight_longitudinal_accel: _Real = ...,
         cost_weight_proximity: _Real = ...,
         proximity_reference_distance_m: _Real = ...,
+        post_manoeuvre_horizon_s: _Real = ...,
         tte_factor: _Real = ...,
         trigger_margin_s: _Real = ...,
         warning_time_s: _Real = ...,
         max_target_range_m: _Real = ...,
+        handback_lateral_drift_m: _Real = ...,
+        stabilisation_decel_mps2: _Real = ...,
         controller_poles_per_s: tuple[_Real, _Real] = ...,
         brake_split_front: _Real = ...,
         combined_brake_share: _Real = ...,
@@ -374,6 +382,21 @@ class Tuning:
     @property
     def max_target_range_m(self) -> float:
         """Targets farther than this from the ego are out of range, m."""
+    @property
+    def max_friction_utilisation(self) -> float:
+        """Largest share η of the friction circle the planned manoeuvre may
+        use, in [0.05, 1]."""
+    @property
+    def post_manoeuvre_horizon_s(self) -> float:
+        """Post-manoeuvre horizon after t9 over which the checks follow the
+        path's end lane, s."""
+    @property
+    def handback_lateral_drift_m(self) -> float:
+        """Lateral drift allowed over the horizon after the hand-back (sets
+        the stability bounds), m."""
+    @property
+    def stabilisation_decel_mps2(self) -> float:
+        """Deceleration of the stabilisation phase, m/s²."""
     @property
     def controller_poles_per_s(self) -> tuple[float, float]:
         """The two freely placed closed-loop poles (σ1, σ2), real and < 0, 1/s."""

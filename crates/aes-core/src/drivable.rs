@@ -433,7 +433,28 @@ impl DrivableSpace {
         tuning: &Tuning,
         start_time_s: f64,
     ) -> Option<f64> {
-        let end = path.duration_s();
+        self.check_path_between(path, vehicle, tuning, start_time_s, path.duration_s())
+    }
+
+    /// As [`DrivableSpace::check_path_from`] up to path time `end_time_s`
+    /// instead of t9 (a non-finite or negative end is 0; the start is
+    /// clamped to [0, end]); after t9 the path continues along its end lane
+    /// (the post-manoeuvre horizon,
+    /// [`crate::collision::path_check::check_end_time_s`]).
+    #[must_use]
+    pub fn check_path_between(
+        &self,
+        path: &Path,
+        vehicle: &Vehicle,
+        tuning: &Tuning,
+        start_time_s: f64,
+        end_time_s: f64,
+    ) -> Option<f64> {
+        let end = if end_time_s.is_finite() && end_time_s > 0.0 {
+            end_time_s
+        } else {
+            0.0
+        };
         let grid = TimeGrid::new(clamp(start_time_s, 0.0, end), end, tuning.coarse_dt_s);
         let radius = body_radius_m(vehicle);
         let mut previous: Option<(PathSample, Obb)> = None;

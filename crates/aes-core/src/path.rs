@@ -284,6 +284,8 @@ pub struct Path {
     nodes: [Node; BREAKPOINTS],
     road_curvature_per_m: f64,
     max_lateral_offset_m: f64,
+    /// Curvature after t9, 1/m (see [`Path::end_curvature_per_m`]).
+    end_curvature_per_m: f64,
 }
 
 impl Path {
@@ -408,6 +410,7 @@ impl Path {
             nodes: [Node::default(); BREAKPOINTS],
             road_curvature_per_m,
             max_lateral_offset_m: 0.0,
+            end_curvature_per_m: breakpoints.last().map_or(0.0, |b| b.curvature_per_m),
         };
         let mut node = Node {
             x_m: 0.0,
@@ -425,7 +428,25 @@ impl Path {
                 *slot = node;
             }
         }
+        path.end_curvature_per_m = path.end_lane_curvature();
         path
+    }
+
+    /// The curvature after t9 (module docs of [`Path::end_curvature_per_m`]).
+    fn end_lane_curvature(&self) -> f64 {
+        let rho9 = self.breakpoints.last().map_or(0.0, |b| b.curvature_per_m);
+        let kappa = self.road_curvature_per_m;
+        if rho9 != kappa || kappa == 0.0 {
+            return rho9;
+        }
+        let end = self.nodes.last().copied().unwrap_or_default();
+        let d9 = to_road(end.x_m, end.y_m, kappa).d_m;
+        let shrink = 1.0 - kappa * d9;
+        if shrink >= 0.1 {
+            kappa / shrink
+        } else {
+            rho9
+        }
     }
 
     /// The "no intervention" path: constant speed and curvature for
@@ -603,13 +624,31 @@ impl Path {
         self.segment(k, node)
     }
 
+    /// Curvature the path continues with after t9, 1/m: the t9 curvature,
+    /// except for a path that ends on the road's curvature (every planned
+    /// path: t8→t9 is the stabilisation phase along the road) on a curved
+    /// road, which continues along its **end lane**, the line of constant
+    /// lateral offset d9: κ/(1 − κ·d9) (a circle about the road's centre;
+    /// d9 is the Frenet offset at t9; kept at κ when 1 − κ·d9 < 0.1). This
+    /// is the motion the post-manoeuvre horizon checks
+    /// (`Tuning::post_manoeuvre_horizon_s`).
+    #[must_use]
+    pub fn end_curvature_per_m(&self) -> f64 {
+        self.end_curvature_per_m
+    }
+
     /// The path state at `time_s`. Times before t0 (and NaN) clamp to t0;
-    /// after t9 the path continues with the t9 curvature and speed.
+    /// after t9 the path continues with the t9 speed and
+    /// [`Path::end_curvature_per_m`] (its end lane).
     #[must_use]
     pub fn sample_at(&self, time_s: f64) -> PathSample {
         let t = if time_s > 0.0 { time_s } else { 0.0 };
         let k = self.segment_index(t);
-        let seg = self.cached_segment(k);
+        let mut seg = self.cached_segment(k);
+        if t > seg.start_s && k.saturating_add(1) >= BREAKPOINTS {
+            // After t9: along the end lane.
+            seg.curvature_per_m = self.end_curvature_per_m;
+        }
         let tau = t - seg.start_s;
         let node = seg.advance(seg.start, 0.0, tau);
         make_sample(t, node, &seg, tau)

@@ -52,7 +52,7 @@
 use heapless::Vec;
 
 use crate::collision::path_check::{
-    check_path, check_sample, ego_body_at, ego_boxes_from, TargetInstant,
+    check_end_time_s, check_path_until, check_sample, ego_body_at, ego_boxes_from, TargetInstant,
 };
 use crate::collision::time_grid::TimeGrid;
 use crate::collision::StageCounts;
@@ -216,8 +216,11 @@ pub fn proximity_cost(tuning: &Tuning, grid: &TimeGrid, distances_m: &[f64]) -> 
     }
 }
 
-/// Rejects and costs one path of a new plan (path time 0 to t9): the
-/// drivable-space check, the collision check and the cost (module docs).
+/// Rejects and costs one path of a new plan: the drivable-space check and
+/// the collision check from path time 0 to t9 plus the post-manoeuvre
+/// horizon ([`check_end_time_s`]: the path's end lane at its end speed,
+/// against every predicted target), and the cost (module docs; the
+/// proximity term covers the same span, the severity term [0, t9]).
 #[must_use]
 pub fn evaluate_path(
     vehicle: &Vehicle,
@@ -226,8 +229,9 @@ pub fn evaluate_path(
     targets: &TargetSet,
     drivable: &DrivableSpace,
 ) -> PathEvaluation {
-    let drivable_exit_time_s = drivable.check_path(path, vehicle, tuning);
-    let collision = check_path(path, vehicle, tuning, targets, 0.0);
+    let end = check_end_time_s(path, tuning);
+    let drivable_exit_time_s = drivable.check_path_between(path, vehicle, tuning, 0.0, end);
+    let collision = check_path_until(path, vehicle, tuning, targets, 0.0, end);
     let reason = if drivable_exit_time_s.is_some() {
         RejectReason::Drivable
     } else if collision.collides() {
@@ -279,7 +283,7 @@ struct Lane<'a> {
 /// at a grid instant are computed once for all paths instead of once per
 /// path; each path is sampled once per instant for both the drivable-space
 /// and the collision check. The per-instant decisions are those of
-/// [`DrivableSpace::check_path`] and [`check_path`].
+/// [`DrivableSpace::check_path_between`] and [`check_path_until`].
 ///
 /// # Errors
 /// [`AesError::CapacityExceeded`] (`what = "path_evaluations"`) when
@@ -303,7 +307,7 @@ pub fn evaluate_paths(
     let mut lanes: Vec<Lane<'_>, MAX_PATHS> = Vec::new();
     let mut longest = 0_usize;
     for path in paths {
-        let grid = TimeGrid::new(0.0, path.duration_s(), tuning.coarse_dt_s);
+        let grid = TimeGrid::new(0.0, check_end_time_s(path, tuning), tuning.coarse_dt_s);
         longest = longest.max(grid.len());
         lanes
             .push(Lane {

@@ -4,7 +4,7 @@
 
 use heapless::Vec;
 
-use crate::collision::path_check::check_path;
+use crate::collision::path_check::{check_end_time_s, check_path_until};
 use crate::drivable::DrivableSpace;
 use crate::error::AesError;
 use crate::limits::MAX_FINE_SAMPLES;
@@ -113,7 +113,8 @@ pub fn resample_fine_into(
 /// Validity of the active path from the current time on.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PathValidity {
-    /// Inside the drivable space and collision-free until t9.
+    /// Inside the drivable space and collision-free until t9 plus the
+    /// post-manoeuvre horizon.
     Valid,
     /// The swept body leaves the drivable space at `time_s` (path clock,
     /// grid time), before any collision.
@@ -143,9 +144,11 @@ impl PathValidity {
 }
 
 /// Re-checks the active `path` from path time `start_time_s` (the current
-/// time along it) against the current `targets` (state at that instant,
-/// expressed in the path's frame) and `drivable` space (also in the path's
-/// frame). Reports the earliest problem; a collision wins a tie.
+/// time along it) to t9 plus the post-manoeuvre horizon
+/// ([`check_end_time_s`], the same end as the check at the trigger) against
+/// the current `targets` (state at that instant, expressed in the path's
+/// frame) and `drivable` space (also in the path's frame). Reports the
+/// earliest problem; a collision wins a tie.
 #[must_use]
 pub fn monitor_active(
     path: &Path,
@@ -155,8 +158,9 @@ pub fn monitor_active(
     targets: &TargetSet,
     drivable: &DrivableSpace,
 ) -> PathValidity {
-    let exit = drivable.check_path_from(path, vehicle, tuning, start_time_s);
-    let collision = check_path(path, vehicle, tuning, targets, start_time_s);
+    let end = check_end_time_s(path, tuning);
+    let exit = drivable.check_path_between(path, vehicle, tuning, start_time_s, end);
+    let collision = check_path_until(path, vehicle, tuning, targets, start_time_s, end);
     let hit = match (
         collision.first_collision_time_s,
         collision.first_collision_earliest_s,

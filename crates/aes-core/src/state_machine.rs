@@ -25,7 +25,13 @@
 //!    is nothing to abort outside a manoeuvre).
 //! 3. In InRegulation: `malfunction` → Aborted (a fault prevents completion).
 //! 4. In InRegulation: `driver_override` → Aborted (the driver takes over).
-//! 5. In InRegulation: `manoeuvre_complete` → Monitoring.
+//! 5. In InRegulation: `manoeuvre_complete` → Monitoring if
+//!    `vehicle_stable`, else stay in the **stabilisation phase**
+//!    ([`TransitionReason::Stabilising`]: the path is driven to its end, the
+//!    car is not yet stable enough to hand back; motion control holds it
+//!    along the road and brakes, [`crate::control::stabilisation`]). The
+//!    AES never hands a yawing or sliding car back to the driver; the
+//!    driver's override and the faults of 1–4 still end it.
 //! 6. In InRegulation: `!perception_ok` → stay, continue open loop on the
 //!    last verified path, no replanning (bounded in time by
 //!    [`StateMachine::step`]; [`update`] alone never ends it).
@@ -140,6 +146,11 @@ pub struct Events {
     pub replan_feasible: bool,
     /// In regulation: the manoeuvre is complete (end of the path, t9 reached).
     pub manoeuvre_complete: bool,
+    /// The car may be handed back: yaw-rate error, side slip and heading
+    /// error to the road within the bounds of
+    /// [`crate::control::stabilisation::is_stable`]. Looked at only once the
+    /// manoeuvre is complete.
+    pub vehicle_stable: bool,
     /// The driver acts (steering torque, brake or accelerator beyond the
     /// override thresholds of the vehicle integration).
     pub driver_override: bool,
@@ -164,6 +175,7 @@ impl Events {
             active_path_valid: true,
             replan_feasible: true,
             manoeuvre_complete: false,
+            vehicle_stable: true,
             driver_override: false,
         }
     }
@@ -215,8 +227,11 @@ pub enum TransitionReason {
     /// InRegulation stays on the last verified path, open loop with respect
     /// to perception, because perception failed.
     PerceptionLostContinuing,
-    /// InRegulation → Monitoring.
+    /// InRegulation → Monitoring: the path is complete and the car stable.
     ManoeuvreComplete,
+    /// InRegulation stays in the stabilisation phase: the path is complete
+    /// but the car is not yet stable enough to hand back.
+    Stabilising,
     /// InRegulation → Aborted: active path infeasible and no feasible replan.
     NoFeasibleReplan,
     /// InRegulation → Aborted: a malfunction prevents completion.
@@ -368,7 +383,10 @@ fn in_regulation(events: &Events) -> Transition {
         return to(S::Aborted, R::DriverOverride);
     }
     if events.manoeuvre_complete {
-        return to(S::Monitoring, R::ManoeuvreComplete);
+        if events.vehicle_stable {
+            return to(S::Monitoring, R::ManoeuvreComplete);
+        }
+        return to(S::InRegulation, R::Stabilising);
     }
     if !events.perception_ok {
         // The path checks need perception: neither `active_path_valid` nor

@@ -50,6 +50,11 @@ pub struct Tuning {
     /// Speed-scheduled lateral-acceleration threshold a_y,threshold(v), linearly
     /// interpolated, held constant outside the table; speeds strictly increasing.
     pub lateral_accel_threshold: Vec<LateralAccelPoint, LATERAL_ACCEL_TABLE_LEN>,
+    /// Largest share η of the friction circle the planned manoeuvre may use,
+    /// in (0, 1]: per axle, √(F_x² + F_y²) ≤ η·μ·F_z with the lateral force
+    /// of the planned curvature and the longitudinal force of pre-braking and
+    /// differential braking (docs/paper-notes.md, "Friction-circle margin").
+    pub max_friction_utilisation: f64,
 
     // ---- rejection and ranking (paper §IV-C) ----
     /// Step of the coarse time grid of the collision check, s.
@@ -66,6 +71,11 @@ pub struct Tuning {
     pub cost_weight_proximity: f64,
     /// Distance scale of the proximity cost, m.
     pub proximity_reference_distance_m: f64,
+    /// Post-manoeuvre horizon T_p after t9, s: the drivable-space and
+    /// collision checks of a new plan and of the active path go on to
+    /// t9 + T_p along the path's end lane (docs/paper-notes.md,
+    /// "Post-manoeuvre horizon").
+    pub post_manoeuvre_horizon_s: f64,
 
     // ---- trigger and state control (paper §IV-E, §IV-F) ----
     /// TTE = tte_factor · (t8 − t0), dimensionless in (0, 1].
@@ -76,6 +86,13 @@ pub struct Tuning {
     pub warning_time_s: f64,
     /// Targets farther than this from the ego are out of range, m.
     pub max_target_range_m: f64,
+    /// Lateral drift d_h the car may make, if nobody steers, over the
+    /// post-manoeuvre horizon after the AES hands it back, m: sets the
+    /// stability bounds of the hand-back ([`crate::control::stabilisation`]).
+    pub handback_lateral_drift_m: f64,
+    /// Deceleration the stabilisation phase brakes with (less where the
+    /// friction circle leaves less), m/s².
+    pub stabilisation_decel_mps2: f64,
 
     // ---- motion control (paper §IV-G) ----
     /// The two freely placed closed-loop poles σ1, σ2 (real, < 0), 1/s.
@@ -112,6 +129,17 @@ impl Tuning {
     ///   actuator delay), t_warning 0.6 s.
     /// - poles −4 and −5 1/s, i_f = 0.6 (the front axle carries more load under
     ///   braking), combined brake share 0.5.
+    /// - the end of the manoeuvre (derived in docs/paper-notes.md, "The end
+    ///   of the manoeuvre"): post-manoeuvre horizon T_p = 2 s (the driver's
+    ///   brake reaction time to an unexpected event, ≈ 1.5 s after Green,
+    ///   2000, *Transportation Human Factors* 2(3), plus 0.5 s for the
+    ///   stabilisation phase to settle); hand-back drift d_h = 0.5 m (about
+    ///   half of the 0.85 m a 1.8 m wide car has on each side in a 3.5 m
+    ///   lane); stabilisation braking 4 m/s² (firm, well below μ g on a dry
+    ///   road, so that the heading loop keeps most of the grip).
+    /// - friction utilisation η = 0.8 (docs/paper-notes.md, "Friction-circle
+    ///   margin": the reserve the tracking feedback and the tyre's
+    ///   non-linearity need).
     #[must_use]
     pub fn standard() -> Self {
         let mut table = Vec::new();
@@ -142,6 +170,7 @@ impl Tuning {
             extra_offset: true,
             min_speed_mps: 2.0,
             lateral_accel_threshold: table,
+            max_friction_utilisation: 0.8,
             coarse_dt_s: 0.1,
             fine_dt_s: 0.01,
             safety_margin_m: 0.1,
@@ -149,10 +178,13 @@ impl Tuning {
             cost_weight_longitudinal_accel: 0.5,
             cost_weight_proximity: 5.0,
             proximity_reference_distance_m: 1.0,
+            post_manoeuvre_horizon_s: 2.0,
             tte_factor: 0.5,
             trigger_margin_s: 0.1,
             warning_time_s: 0.6,
             max_target_range_m: 100.0,
+            handback_lateral_drift_m: 0.5,
+            stabilisation_decel_mps2: 4.0,
             controller_poles_per_s: [-4.0, -5.0],
             brake_split_front: 0.6,
             combined_brake_share: 0.5,
@@ -257,6 +289,13 @@ impl Tuning {
             previous_speed = p.speed_mps;
         }
         check_range(
+            "max_friction_utilisation",
+            self.max_friction_utilisation,
+            0.05,
+            1.0,
+            "must be in [0.05, 1]",
+        )?;
+        check_range(
             "coarse_dt_s",
             self.coarse_dt_s,
             0.01,
@@ -298,6 +337,13 @@ impl Tuning {
             self.proximity_reference_distance_m,
         )?;
         check_range(
+            "post_manoeuvre_horizon_s",
+            self.post_manoeuvre_horizon_s,
+            0.0,
+            10.0,
+            "must be in [0, 10] s",
+        )?;
+        check_range(
             "tte_factor",
             self.tte_factor,
             1e-3,
@@ -319,6 +365,20 @@ impl Tuning {
             "must be in [0, 10] s",
         )?;
         check_positive("max_target_range_m", self.max_target_range_m)?;
+        check_range(
+            "handback_lateral_drift_m",
+            self.handback_lateral_drift_m,
+            0.01,
+            5.0,
+            "must be in [0.01, 5] m",
+        )?;
+        check_range(
+            "stabilisation_decel_mps2",
+            self.stabilisation_decel_mps2,
+            0.0,
+            15.0,
+            "must be in [0, 15] m/s^2",
+        )?;
         for p in self.controller_poles_per_s {
             check_finite("controller_poles_per_s", p)?;
             if !(-100.0..=-0.01).contains(&p) {

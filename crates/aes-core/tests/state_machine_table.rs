@@ -41,11 +41,13 @@ enum Ev {
     ActivePathInvalidNoReplan,
     NoReplan,
     Complete,
+    CompleteUnstable,
+    Unstable,
     Override,
     Reset,
 }
 
-const ALL_EVENTS: [Ev; 17] = [
+const ALL_EVENTS: [Ev; 19] = [
     Ev::Nominal,
     Ev::Disable,
     Ev::Fatal,
@@ -61,6 +63,8 @@ const ALL_EVENTS: [Ev; 17] = [
     Ev::ActivePathInvalidNoReplan,
     Ev::NoReplan,
     Ev::Complete,
+    Ev::CompleteUnstable,
+    Ev::Unstable,
     Ev::Override,
     Ev::Reset,
 ];
@@ -86,6 +90,11 @@ fn events(ev: Ev) -> Events {
         }
         Ev::NoReplan => e.replan_feasible = false,
         Ev::Complete => e.manoeuvre_complete = true,
+        Ev::CompleteUnstable => {
+            e.manoeuvre_complete = true;
+            e.vehicle_stable = false;
+        }
+        Ev::Unstable => e.vehicle_stable = false,
         Ev::Override => e.driver_override = true,
         Ev::Reset => e.reset = true,
     }
@@ -107,7 +116,9 @@ fn events(ev: Ev) -> Events {
 ///
 /// plus the documented decisions (switch-off and fatal everywhere, driver
 /// override aborts a manoeuvre, perception loss during a manoeuvre continues
-/// on the verified path, TooLate with a verified path regulates).
+/// on the verified path, TooLate with a verified path regulates, a complete
+/// manoeuvre with a car that is not stable stays in the stabilisation
+/// phase; stability is looked at only once the manoeuvre is complete).
 fn expected(state: AesState, ev: Ev) -> (AesState, TransitionReason) {
     match (state, ev) {
         // Switch-off and fatal faults come first everywhere.
@@ -133,6 +144,9 @@ fn expected(state: AesState, ev: Ev) -> (AesState, TransitionReason) {
         (InRegulation, Ev::Malfunction) => (Aborted, R::Malfunction),
         (InRegulation, Ev::Override) => (Aborted, R::DriverOverride),
         (InRegulation, Ev::Complete) => (Monitoring, R::ManoeuvreComplete),
+        // The end of the manoeuvre (issue 12): a car that is not stable is
+        // not handed back; the stabilisation phase holds it.
+        (InRegulation, Ev::CompleteUnstable) => (InRegulation, R::Stabilising),
         (InRegulation, Ev::PerceptionFails) => (InRegulation, R::PerceptionLostContinuing),
         (InRegulation, Ev::ActivePathInvalid) => (InRegulation, R::Replanned),
         (InRegulation, Ev::ActivePathInvalidNoReplan) => (Aborted, R::NoFeasibleReplan),
@@ -445,7 +459,7 @@ fn priority_conflicts() {
     }
 }
 
-/// Every combination of the 12 boolean events and the 4 trigger decisions,
+/// Every combination of the 13 boolean events and the 4 trigger decisions,
 /// from every state: the invariants the paper's diagram implies.
 #[test]
 fn invariants_over_all_event_combinations() {
@@ -457,7 +471,7 @@ fn invariants_over_all_event_combinations() {
     ];
     let mut entries_into_regulation = 0_u32;
     for state in AesState::ALL {
-        for bits in 0_u32..(1 << 12) {
+        for bits in 0_u32..(1 << 13) {
             for trigger in TRIGGERS {
                 let b = |k: u32| bits & (1 << k) != 0;
                 let e = Events {
@@ -474,6 +488,7 @@ fn invariants_over_all_event_combinations() {
                     replan_feasible: b(9),
                     manoeuvre_complete: b(10),
                     driver_override: b(11),
+                    vehicle_stable: b(12),
                 };
                 let t = update(state, &e);
                 let ctx = || format!("{state:?} {e:?} -> {t:?}");
@@ -520,9 +535,25 @@ fn invariants_over_all_event_combinations() {
                 if t.state == Aborted {
                     assert_eq!(state, InRegulation, "{}", ctx());
                 }
-                // Leaving regulation for Monitoring only on completion.
+                // Leaving regulation for Monitoring only on completion, with
+                // a stable car.
                 if state == InRegulation && t.state == Monitoring {
-                    assert!(e.manoeuvre_complete, "{}", ctx());
+                    assert!(e.manoeuvre_complete && e.vehicle_stable, "{}", ctx());
+                }
+                // The stabilisation phase: a complete manoeuvre with a car
+                // that is not stable is never handed back, unless switched
+                // off, a fault or the driver ends it (then Off / Aborted).
+                if state == InRegulation && e.manoeuvre_complete && !e.vehicle_stable {
+                    let ended = !e.enable || e.fatal || e.malfunction || e.driver_override;
+                    if ended {
+                        assert!(matches!(t.state, Off | Aborted), "{}", ctx());
+                    } else {
+                        assert_eq!((t.state, t.reason), (InRegulation, R::Stabilising), "{}", ctx());
+                        assert!(!t.stop_manoeuvre && !t.replan && !t.notify_driver);
+                    }
+                }
+                if t.reason == R::Stabilising {
+                    assert!(state == InRegulation && e.manoeuvre_complete && !e.vehicle_stable);
                 }
                 // Standby and Off move at most one step up.
                 if state == Off {

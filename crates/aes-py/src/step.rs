@@ -73,6 +73,7 @@ pub fn reason_name(reason: TransitionReason) -> &'static str {
         R::Replanned => "replanned",
         R::PerceptionLostContinuing => "perception_lost_continuing",
         R::ManoeuvreComplete => "manoeuvre_complete",
+        R::Stabilising => "stabilising",
         R::NoFeasibleReplan => "no_feasible_replan",
         R::Malfunction => "malfunction",
         R::DriverOverride => "driver_override",

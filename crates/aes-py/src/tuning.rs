@@ -53,7 +53,7 @@ macro_rules! real {
 }
 
 /// Every field of [`Tuning`], in declaration (and TOML) order.
-const FIELDS: [Field; 26] = [
+const FIELDS: [Field; 30] = [
     real!(prebrake_time_s),
     flag!(use_prebraking),
     real!(max_heading_rad),
@@ -72,6 +72,7 @@ const FIELDS: [Field; 26] = [
         name: "lateral_accel_threshold",
         kind: Kind::Table,
     },
+    real!(max_friction_utilisation),
     real!(coarse_dt_s),
     real!(fine_dt_s),
     real!(safety_margin_m),
@@ -79,10 +80,13 @@ const FIELDS: [Field; 26] = [
     real!(cost_weight_longitudinal_accel),
     real!(cost_weight_proximity),
     real!(proximity_reference_distance_m),
+    real!(post_manoeuvre_horizon_s),
     real!(tte_factor),
     real!(trigger_margin_s),
     real!(warning_time_s),
     real!(max_target_range_m),
+    real!(handback_lateral_drift_m),
+    real!(stabilisation_decel_mps2),
     Field {
         name: "controller_poles_per_s",
         kind: Kind::Poles,
@@ -284,6 +288,7 @@ fn all_fields_are_bound(t: &Tuning) {
         extra_offset: _,
         min_speed_mps: _,
         lateral_accel_threshold: _,
+        max_friction_utilisation: _,
         coarse_dt_s: _,
         fine_dt_s: _,
         safety_margin_m: _,
@@ -291,10 +296,13 @@ fn all_fields_are_bound(t: &Tuning) {
         cost_weight_longitudinal_accel: _,
         cost_weight_proximity: _,
         proximity_reference_distance_m: _,
+        post_manoeuvre_horizon_s: _,
         tte_factor: _,
         trigger_margin_s: _,
         warning_time_s: _,
         max_target_range_m: _,
+        handback_lateral_drift_m: _,
+        stabilisation_decel_mps2: _,
         controller_poles_per_s: _,
         brake_split_front: _,
         combined_brake_share: _,
@@ -569,5 +577,32 @@ impl PyTuning {
     #[getter]
     fn combined_brake_share(&self) -> f64 {
         self.inner.combined_brake_share
+    }
+
+    /// Largest share η of the friction circle the planned manoeuvre may
+    /// use, in [0.05, 1].
+    #[getter]
+    fn max_friction_utilisation(&self) -> f64 {
+        self.inner.max_friction_utilisation
+    }
+
+    /// Post-manoeuvre horizon after t9 over which the checks follow the
+    /// path's end lane, s.
+    #[getter]
+    fn post_manoeuvre_horizon_s(&self) -> f64 {
+        self.inner.post_manoeuvre_horizon_s
+    }
+
+    /// Lateral drift allowed over the horizon after the hand-back (sets
+    /// the stability bounds), m.
+    #[getter]
+    fn handback_lateral_drift_m(&self) -> f64 {
+        self.inner.handback_lateral_drift_m
+    }
+
+    /// Deceleration of the stabilisation phase, m/s².
+    #[getter]
+    fn stabilisation_decel_mps2(&self) -> f64 {
+        self.inner.stabilisation_decel_mps2
     }
 }

@@ -45,8 +45,11 @@ use crate::scenario::{ControlMode, Scenario, TargetKind};
 /// its box's), m/s.
 pub const MOVING_SPEED_MPS: f64 = 0.1;
 
-/// Length of the drivable space handed to the AES on a straight road, m.
-pub const DRIVABLE_LENGTH_M: f64 = 150.0;
+/// Length of the drivable space handed to the AES on a straight road, m:
+/// the longest path and its post-manoeuvre horizon at the highest speed
+/// simulated (28 m/s × (t9 ≈ 6 s + 2 s) ≈ 225 m), rounded up; the checks
+/// reject a path whose body leaves the space, also beyond its far end.
+pub const DRIVABLE_LENGTH_M: f64 = 250.0;
 
 /// Numeric code of an AES state for the `aes.state` channel: Off 0,
 /// Standby 1, Monitoring 2, Warning 3, InRegulation 4, Aborted 5.

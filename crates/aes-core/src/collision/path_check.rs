@@ -2,7 +2,9 @@
 //! check (§IV-C).
 //!
 //! 1. **Sampling.** The path and the targets' predictions are sampled on the
-//!    coarse grid [`TimeGrid`] from `start_time_s` to t9 with step
+//!    coarse grid [`TimeGrid`] from `start_time_s` to t9 ([`check_path`]),
+//!    or to t9 plus the post-manoeuvre horizon along the path's end lane
+//!    ([`check_path_until`] with [`check_end_time_s`]), with step
 //!    `tuning.coarse_dt_s` (widened only if [`crate::limits::MAX_COARSE_SAMPLES`]
 //!    would be exceeded).
 //! 2. to 4. Each (sample, target) pair is decided by
@@ -146,7 +148,8 @@ pub fn ego_body_at(sample: &PathSample, vehicle: &Vehicle, margin_m: f64) -> Obb
 
 /// Speed (m/s) and signed total curvature (1/m) of `path` at path time
 /// `time_s`, interpolated from its breakpoints (the piecewise-linear model
-/// of [`crate::path`]; held before t0 and after t9). The same values as
+/// of [`crate::path`]; held before t0; after t9 the t9 speed and
+/// [`Path::end_curvature_per_m`]). The same values as
 /// [`Path::sample_at`] without integrating the position.
 #[must_use]
 pub fn breakpoint_speed_curvature_at(path: &Path, time_s: f64) -> (f64, f64) {
@@ -166,7 +169,14 @@ pub fn breakpoint_speed_curvature_at(path: &Path, time_s: f64) -> (f64, f64) {
         }
         previous = Some(*bp);
     }
-    previous.map_or((0.0, 0.0), |p| (p.speed_mps, p.curvature_per_m))
+    previous.map_or((0.0, 0.0), |p| {
+        if time_s > p.time_s {
+            // After t9: along the end lane.
+            (p.speed_mps, path.end_curvature_per_m())
+        } else {
+            (p.speed_mps, p.curvature_per_m)
+        }
+    })
 }
 
 /// Bound on the ego motion along `path` over path times [`from_s`, `to_s`]:
@@ -218,6 +228,15 @@ pub fn path_rate_bound(path: &Path, from_s: f64, to_s: f64) -> Option<(f64, f64)
             } else if (dv > 0.0 || dk > 0.0) && a.time_s > from_s && a.time_s < to_s {
                 return None;
             }
+        }
+    }
+    // The step to the end lane's curvature at t9 (curved roads only).
+    if let Some(last) = path.breakpoints().last() {
+        if path.end_curvature_per_m() != last.curvature_per_m
+            && last.time_s >= from_s
+            && last.time_s < to_s
+        {
+            return None;
         }
     }
     Some((accel, rate))
@@ -400,7 +419,7 @@ pub(crate) fn ego_boxes_from(
 
 /// Checks `path` against every target from path time `start_time_s`
 /// (clamped to [0, t9]; NaN → 0) to t9 (module docs for the method and its
-/// guarantees).
+/// guarantees). [`check_path_until`] with `end_time_s` = t9.
 #[must_use]
 pub fn check_path(
     path: &Path,
@@ -409,7 +428,45 @@ pub fn check_path(
     targets: &TargetSet,
     start_time_s: f64,
 ) -> PathCollision {
-    let end = path.duration_s();
+    check_path_until(
+        path,
+        vehicle,
+        tuning,
+        targets,
+        start_time_s,
+        path.duration_s(),
+    )
+}
+
+/// End of the checks of an evasive path, s (path clock): t9 plus the
+/// post-manoeuvre horizon `tuning.post_manoeuvre_horizon_s`, over which
+/// the path continues along its end lane at its end speed
+/// ([`Path::sample_at`] after t9). Every check that decides whether a path
+/// may be driven (the rejection of a new plan and the monitoring of the
+/// active path) ends here; the no-intervention path of the TTC ends at its
+/// own t9.
+#[must_use]
+pub fn check_end_time_s(path: &Path, tuning: &Tuning) -> f64 {
+    path.duration_s() + tuning.post_manoeuvre_horizon_s
+}
+
+/// [`check_path`] from `start_time_s` to `end_time_s` (a non-finite or
+/// negative end is 0; the start is clamped to [0, end]); after t9 the path
+/// is its extrapolation along the end lane ([`Path::sample_at`]).
+#[must_use]
+pub fn check_path_until(
+    path: &Path,
+    vehicle: &Vehicle,
+    tuning: &Tuning,
+    targets: &TargetSet,
+    start_time_s: f64,
+    end_time_s: f64,
+) -> PathCollision {
+    let end = if end_time_s.is_finite() && end_time_s > 0.0 {
+        end_time_s
+    } else {
+        0.0
+    };
     let start = clamp(start_time_s, 0.0, end);
     let grid = TimeGrid::new(start, end, tuning.coarse_dt_s);
     let h = grid.half_window_s();

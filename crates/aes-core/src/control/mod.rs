@@ -11,6 +11,7 @@
 //! | [`gains`]         | closed-form pole placement of the state feedback K (2×4)           |
 //! | [`allocation`]    | yaw moment → four wheel brake forces, friction and actuator limits |
 //! | [`controller`]    | the per-cycle [`MotionController::step`] with saturation           |
+//! | [`stabilisation`] | the hand-back stability bounds and the stabilisation phase after t9 |
 //!
 //! # Conventions
 //! - ISO 8855: x forward, y left, z up; yaw rate r and yaw moment M_z positive
@@ -32,6 +33,7 @@ pub mod controller;
 pub mod feedforward;
 pub mod gains;
 pub mod model;
+pub mod stabilisation;
 pub mod tracking;
 
 pub use allocation::{allocate_brakes, wheel_force_limits_n, BrakeAllocation};
