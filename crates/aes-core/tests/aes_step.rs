@@ -96,9 +96,10 @@ fn walker_in_vehicle_frame(ego: &EgoState, w: &Walker) -> Target {
 }
 
 /// Road: straight, ego lane centred on y = 0, 3.5 m lanes, one free lane to
-/// the left; the road frame of the drivable space is re-centred on the ego.
+/// the left; the road frame of the drivable space is re-centred on the ego
+/// and long enough for a path and its post-manoeuvre horizon (20 m/s × 7 s).
 fn drivable_for(ego: &EgoState) -> DrivableSpace {
-    DrivableSpace::new(5.25 - ego.y_m, -1.75 - ego.y_m, 0.5, 80.0, 0.0).unwrap()
+    DrivableSpace::new(5.25 - ego.y_m, -1.75 - ego.y_m, 0.5, 200.0, 0.0).unwrap()
 }
 
 struct Run {

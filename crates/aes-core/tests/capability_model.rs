@@ -257,7 +257,12 @@ fn combined_is_steering_plus_differential_and_superposition_holds() {
     assert!((c.curvature_steering_per_m - s.curvature_steering_per_m).abs() < 1e-15);
     let sum = c.curvature_steering_per_m + c.curvature_differential_per_m;
     assert!((c.max_curvature_per_m - sum.min(c.curvature_friction_per_m)).abs() < 1e-15);
-    assert!(sum < c.curvature_friction_per_m);
+    // The friction circle with the differential braking's force is inside
+    // the circle without it (issue 12: braking the inner wheels costs grip).
+    assert!(
+        c.curvature_friction_per_m
+            <= t.max_friction_utilisation * GRAVITY_MPS2 / (speed * speed) + 1e-15
+    );
     // The steering's own lateral acceleration unloads the braked inner
     // wheels further: less differential curvature than braking alone …
     assert!(
@@ -624,8 +629,18 @@ fn saturation_by_friction_and_by_threshold() {
     input.mu_front = 0.3;
     input.mu_rear = 0.4;
     let caps = estimate_capabilities(&veh, &tuning, &input).unwrap();
+    // Without braking the friction circle is η·min(μ_f, μ_r)·g/v² (issue 12:
+    // the margin η = max_friction_utilisation); with differential braking
+    // it is smaller.
+    let eta = tuning.max_friction_utilisation;
+    let s = caps.get(Scenario::Steering);
+    assert!(
+        (s.curvature_friction_per_m - eta * 0.3 * GRAVITY_MPS2 / 625.0).abs() < 1e-15,
+        "{s:?}"
+    );
+    assert_eq!(s.max_curvature_per_m, s.curvature_friction_per_m);
     let c = caps.get(Scenario::Combined);
-    assert!((c.curvature_friction_per_m - 0.3 * GRAVITY_MPS2 / 625.0).abs() < 1e-15);
+    assert!(c.curvature_friction_per_m <= s.curvature_friction_per_m);
     assert_eq!(c.max_curvature_per_m, c.curvature_friction_per_m);
     assert!(c.curvature_steering_per_m > c.max_curvature_per_m);
     // Dry road at 25 m/s: the threshold table (7.5 m/s² at 25 m/s) binds.
@@ -634,7 +649,7 @@ fn saturation_by_friction_and_by_threshold() {
     assert!((c.curvature_threshold_per_m - 7.5 / 625.0).abs() < 1e-12);
     assert!((threshold_curvature_per_m(&tuning, 25.0) - 7.5 / 625.0).abs() < 1e-12);
     assert_eq!(c.max_curvature_per_m, c.curvature_threshold_per_m);
-    // Lateral acceleration never exceeds min(μ g, threshold).
+    // Lateral acceleration never exceeds min(η max(μ_f, μ_r) g, threshold).
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     for _ in 0..1000 {
         let mut i = CapabilityInput::nominal(rng.random_range(0.0..50.0));
@@ -643,7 +658,10 @@ fn saturation_by_friction_and_by_threshold() {
         let caps = estimate_capabilities(&veh, &tuning, &i).unwrap();
         for c in &caps.scenarios {
             let ay = c.max_curvature_per_m * c.speed_mps * c.speed_mps;
-            let limit = (i.mu_front.min(i.mu_rear) * GRAVITY_MPS2)
+            // With differential braking the yaw moment can shift lateral
+            // force onto the axle with more grip, so the bound is η times
+            // the better μ (both the same: η μ g).
+            let limit = (tuning.max_friction_utilisation * i.mu_front.max(i.mu_rear) * GRAVITY_MPS2)
                 .min(tuning.lateral_accel_threshold_at(c.speed_mps));
             assert!(ay <= limit * (1.0 + 1e-12) + 1e-12, "{c:?}");
         }

@@ -184,8 +184,10 @@ fn check_set(v: &Vehicle, t: &Tuning, input: &PlanInput, set: &PathSet, replanni
             let heading_bound = t.max_heading_rad.max(committed.abs()).max(theta1.abs());
             // On a curved road the profile targets ψ_max in the superposed
             // heading θ̇ = v(ρ − κ); the exact Frenet heading differs by
-            // O(κ·Δs) (observed ≤ 1.4|κ| rad over these states).
-            let tol = 1e-9 + 2.0 * kappa.abs();
+            // O(κ·Δs) (observed ≤ 1.4|κ| rad over these states with the
+            // full friction circle, ≤ 2.1|κ| with the margin η = 0.8 of
+            // issue 12, whose gentler paths cover a longer Δs).
+            let tol = 1e-9 + 3.0 * kappa.abs();
             // Body inside at every presample (the own side's limit strictly;
             // the opposite one no worse than at t0), reach, heading.
             let left = input.left_limit_m - t.lateral_margin_m;
@@ -415,10 +417,10 @@ fn rk4(path: &Path, until_s: f64, steps_per_segment: usize) -> (f64, f64, f64) {
         }
     }
     if until_s > bps[BREAKPOINTS - 1].time_s {
-        // Extrapolation: a circular arc (exact).
+        // Extrapolation: a circular arc (exact) along the end lane.
         let last = bps[BREAKPOINTS - 1];
         let len = last.speed_mps * (until_s - last.time_s);
-        let k = last.curvature_per_m;
+        let k = path.end_curvature_per_m();
         let (x, y, psi) = (s[0], s[1], s[2]);
         let dpsi = k * len;
         let (dx, dy) = if k.abs() < 1e-12 {
@@ -469,7 +471,14 @@ fn sampling_is_exact_continuous_and_consistent() {
                 let turn =
                     3e-7 * bp.speed_mps * a.curvature_per_m.abs().max(b.curvature_per_m.abs());
                 assert!((a.heading_rad - b.heading_rad).abs() <= turn + 1e-12);
-                assert!((a.curvature_per_m - b.curvature_per_m).abs() < 1e-6);
+                // At t9 the extrapolation steps to the end lane's curvature
+                // κ/(1 − κ d9) (curved roads only).
+                let step = if bp.time_s == path.duration_s() {
+                    (path.end_curvature_per_m() - bp.curvature_per_m).abs()
+                } else {
+                    0.0
+                };
+                assert!((a.curvature_per_m - b.curvature_per_m).abs() < 1e-6 + step);
             }
             // sample_into, sampler and sample_at agree.
             let dt = rng.random_range(0.01..0.2);

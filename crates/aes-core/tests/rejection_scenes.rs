@@ -10,7 +10,7 @@
 //! side, cost ordering, monitoring of the active path, and the stage counts
 //! of a sparse scene.
 
-use aes_core::collision::path_check::{check_path, ego_body_at};
+use aes_core::collision::path_check::{check_end_time_s, check_path, check_path_until, ego_body_at};
 use aes_core::collision::{distance_obb_obb, intersection_test_obb_obb};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M};
 use aes_core::limits::MAX_PATHS;
@@ -271,7 +271,8 @@ fn sparse_scene_is_decided_mostly_by_circumscribed_circles() {
     let evals = evaluate(&vehicle, &tuning, &set, &targets, &drivable);
     for (e, path) in evals.iter().zip(set.paths()) {
         let c = e.stage_counts;
-        let samples = check_path(path, &vehicle, &tuning, &targets, 0.0)
+        let end = check_end_time_s(path, &tuning);
+        let samples = check_path_until(path, &vehicle, &tuning, &targets, 0.0, end)
             .min_distance_per_sample_m
             .len() as u32;
         if e.feasible {
@@ -304,8 +305,9 @@ fn planned_paths_on_a_curved_road_and_when_replanning_fit_the_drivable_space() {
         input.yaw_rate_radps = yaw_rate;
         let mut set = PathSet::new();
         plan_paths(&vehicle, &tuning, &input, &mut set).unwrap();
+        // Long enough for the paths and their post-manoeuvre horizon.
         let drivable =
-            DrivableSpace::new(LEFT, RIGHT, DEFAULT_STRIP_WIDTH_M, 120.0, kappa).unwrap();
+            DrivableSpace::new(LEFT, RIGHT, DEFAULT_STRIP_WIDTH_M, 200.0, kappa).unwrap();
         let evals = evaluate(&vehicle, &tuning, &set, &TargetSet::new(), &drivable);
         for (i, e) in evals.iter().enumerate() {
             assert!(

@@ -172,7 +172,8 @@ pub fn run(aes: &mut Aes, steps: u32) -> Option<Summary> {
                 })
                 .ok()?;
         }
-        let drivable = DrivableSpace::new(5.25 - y, -1.75 - y, 0.5, 80.0, 0.0).ok()?;
+        // 200 m: a path and its post-manoeuvre horizon at 20 m/s.
+        let drivable = DrivableSpace::new(5.25 - y, -1.75 - y, 0.5, 200.0, 0.0).ok()?;
         let mut input = StepInput::nominal(time_s, ego, &targets, &drivable);
         input.heading_to_road_rad = psi;
         input.driver_steering_angle_rad = delta;

@@ -17,6 +17,7 @@
 //! | ρ_diff | M_max(C_f+C_r) / (C_f C_r l² − m v²(a C_f − b C_r)) | no l², speed term sign flipped |
 //! | M_max | inner wheels at μ·(F_n/2 − ΔF(a_y)), a_y of the resulting turn (fixed point) | w μ m g/4: static loads |
 //! | ρ̇_max | min(tuning, δ̇_max/(l + K_us v²)) when steering alone; tuning otherwise | tuning constant |
+//! | ρ_fric | per-axle friction circles with margin η and the differential braking's force ([`friction_circle`]) | μg/v², braking costs no lateral grip |
 //!
 //! Low or zero speed never divides by zero: the friction and threshold
 //! curvatures use max(v, [`CURVATURE_SPEED_FLOOR_MPS`]), and the steering and
@@ -33,6 +34,7 @@
 
 pub mod braking;
 pub mod differential;
+pub mod friction_circle;
 pub mod steering;
 pub mod threshold;
 
@@ -44,6 +46,10 @@ pub use differential::{
     differential_braking_curvature_per_m, differential_braking_yaw_moment_nm,
     differential_braking_yaw_moment_with_load_transfer_nm, inner_side_braking_yaw_moment_nm,
     lateral_load_transfer_n,
+};
+pub use friction_circle::{
+    friction_circle_curvature_per_m, friction_circle_deceleration_reserve_mps2,
+    friction_circle_lateral_accel_mps2,
 };
 pub use steering::{steering_curvature_per_m, steering_curvature_rate_per_m_s};
 pub use threshold::{
@@ -261,7 +267,13 @@ pub struct ScenarioCapability {
     /// load transfer comes from the total lateral acceleration (steering
     /// included in scenarios 3 and 6).
     pub curvature_differential_per_m: f64,
-    /// ρ_max,fric = min(μ_f, μ_r)·g / v², 1/m.
+    /// The friction limit of the planned curvature, 1/m: a_y,circle/v², the
+    /// largest lateral acceleration inside both axles' friction circles
+    /// with the margin η = `tuning.max_friction_utilisation` and the
+    /// longitudinal force of the differential braking the plan uses
+    /// ([`friction_circle`]); η·min(μ_f, μ_r)·g/v² without differential
+    /// braking. (The paper's ρ_max,fric = μg/v² is the case η = 1 without
+    /// braking; [`friction_curvature_per_m`] still computes it.)
     pub curvature_friction_per_m: f64,
     /// ρ_max,threshold = a_y,threshold(v) / v², 1/m.
     pub curvature_threshold_per_m: f64,
@@ -342,9 +354,8 @@ fn scenario_capability(
     } else {
         0.0
     };
-    let friction = friction_curvature_per_m(input.mu_front, input.mu_rear, speed);
     let threshold = threshold_curvature_per_m(tuning, speed);
-    let differential = if scenario.differential_braking() {
+    let (differential, moment) = if scenario.differential_braking() {
         let (front, rear) = axle_loads_n(vehicle, load_accel);
         // The lateral acceleration the capability is clamped to (a_y of
         // min(ρ_fric, ρ_threshold)): no steady state goes beyond it.
@@ -362,9 +373,37 @@ fn scenario_capability(
             steering,
             ay_max,
         );
-        differential_braking_curvature_per_m(vehicle, speed, moment)
+        (
+            differential_braking_curvature_per_m(vehicle, speed, moment),
+            moment,
+        )
     } else {
-        0.0
+        (0.0, 0.0)
+    };
+    // The friction circle with the margin η, at the moment that maximises
+    // the planned curvature (friction_circle.rs). The evasion itself does
+    // not brake longitudinally beyond the differential braking (the
+    // pre-braking ends at t1, before the lateral demand builds up).
+    let (_, planned_moment) = friction_circle_curvature_per_m(
+        vehicle,
+        tuning,
+        input.mu_front,
+        input.mu_rear,
+        0.0,
+        speed,
+        steering,
+        moment,
+    );
+    let friction = friction_circle_lateral_accel_mps2(
+        vehicle,
+        tuning,
+        input.mu_front,
+        input.mu_rear,
+        0.0,
+        planned_moment,
+    ) / {
+        let v = speed.max(CURVATURE_SPEED_FLOOR_MPS);
+        v * v
     };
     ScenarioCapability {
         scenario,
@@ -388,8 +427,11 @@ fn scenario_capability(
 /// loads at a_x,min with pre-braking and at the measured a_x without, the
 /// lateral load transfer of the turn it produces (steering included, capped
 /// at the a_y of min(ρ_fric, ρ_threshold)), see
-/// [`differential_braking_yaw_moment_with_load_transfer_nm`]. `vehicle` and
-/// `tuning` must be validated.
+/// [`differential_braking_yaw_moment_with_load_transfer_nm`]. ρ_fric is the
+/// friction circle with the margin η at the yaw moment that maximises the
+/// planned curvature ([`friction_circle::friction_circle_curvature_per_m`]),
+/// so ρ_max never asks the tyres for more than η of their grip.
+/// `vehicle` and `tuning` must be validated.
 ///
 /// # Errors
 /// The first invalid field of `input` ([`CapabilityInput::validate`]).
