@@ -217,7 +217,15 @@ def test_max_curvature_is_saturated_by_friction_and_threshold(vehicle, tuning, s
     caps = aes.capabilities(vehicle, tuning, speed_mps=speed, mu_front=mu, mu_rear=1.0)
     for s in caps.scenarios:
         v2 = max(s.speed_mps, 0.1) ** 2
-        assert s.curvature_friction_per_m == pytest.approx(mu * G / v2, rel=1e-12)
+        # Issue 12: the friction circle with the margin eta. Without
+        # differential braking it is eta * min(mu_f, mu_r) * g / v^2 (mu_f =
+        # mu <= mu_r = 1 here); braking the inner wheels takes grip, so with
+        # it no more than that, and never more than eta * max(mu) * g / v^2.
+        eta = tuning.max_friction_utilisation
+        if not s.differential_braking:
+            assert s.curvature_friction_per_m == pytest.approx(eta * mu * G / v2, rel=1e-12)
+        else:
+            assert s.curvature_friction_per_m <= eta * 1.0 * G / v2 * (1 + 1e-12)
         assert s.curvature_threshold_per_m == pytest.approx(tuning.lateral_accel_threshold_at(s.speed_mps) / v2, rel=1e-12)
         expected = min(
             s.curvature_steering_per_m + s.curvature_differential_per_m,

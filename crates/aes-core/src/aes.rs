@@ -33,6 +33,9 @@
 use heapless::Vec;
 
 use crate::capability::Scenario;
+use crate::control::stabilisation::{
+    is_stable, stabilise, RoadMotion, StabilisationInput, StabilisationState,
+};
 use crate::control::{ControlInput, ControlMode, ControllerState, MotionController, Pose2};
 use crate::drivable::DrivableSpace;
 use crate::error::{check_range, AesError};
@@ -286,6 +289,7 @@ pub struct Aes {
     state_machine: StateMachine,
     sm_state: StateMachineState,
     controller_state: ControllerState,
+    stabilisation_state: StabilisationState,
     path_set: PathSet,
     evaluations: Vec<PathEvaluation, MAX_PATHS>,
     selected: Option<usize>,
@@ -532,6 +536,7 @@ impl Aes {
             state_machine,
             sm_state: StateMachineState::new(),
             controller_state: ControllerState::default(),
+            stabilisation_state: StabilisationState::default(),
             path_set: PathSet::new(),
             evaluations: Vec::new(),
             selected: None,
@@ -592,6 +597,7 @@ impl Aes {
     pub fn reset(&mut self) {
         self.sm_state = StateMachineState::new();
         self.controller_state = ControllerState::default();
+        self.stabilisation_state = StabilisationState::default();
         self.path_set.clear();
         self.evaluations.clear();
         self.selected = None;
@@ -735,6 +741,69 @@ impl Aes {
         true
     }
 
+    /// The stabilisation phase ([`crate::control::stabilisation`]): after
+    /// the path is complete, until the car is stable enough to hand back,
+    /// hold its course along the road towards the path's end lane, and
+    /// brake.
+    fn control_stabilisation(
+        &mut self,
+        input: &StepInput,
+        ego_pose: Pose2,
+        steer_ok: bool,
+        brake_ok: bool,
+        out: &mut StepOutput,
+    ) {
+        // The end lane's offset from the ego, in the path's road frame.
+        let lane_offset_m = self.manoeuvre.as_ref().map_or(0.0, |m| {
+            let kappa = m.path.road_curvature_per_m();
+            let end = m.path.sample_at(m.path.duration_s());
+            let ego = relative_pose(m.frame_in_odometry, ego_pose);
+            let d_end = crate::road::to_road(end.x_m, end.y_m, kappa).d_m;
+            let d_ego = crate::road::to_road(ego.x_m, ego.y_m, kappa).d_m;
+            let offset = d_end - d_ego;
+            if offset.is_finite() {
+                offset
+            } else {
+                0.0
+            }
+        });
+        if let Some(m) = self.manoeuvre.as_ref() {
+            let tau = input.time_s - m.start_time_s;
+            out.manoeuvre_time_s = Some(if tau.is_finite() { tau } else { 0.0 });
+        }
+        let c = stabilise(
+            &self.config.vehicle,
+            &self.config.tuning,
+            &mut self.stabilisation_state,
+            &StabilisationInput {
+                motion: RoadMotion {
+                    speed_mps: input.ego.speed_mps,
+                    yaw_rate_radps: input.ego.yaw_rate_radps,
+                    lateral_velocity_mps: input.ego.lateral_velocity_mps,
+                    heading_to_road_rad: input.heading_to_road_rad,
+                    road_curvature_per_m: input.drivable.road_curvature_per_m(),
+                },
+                accel_y_mps2: input.ego.accel_y_mps2,
+                accel_x_mps2: input.ego.accel_x_mps2,
+                lane_offset_m,
+                measured_steering_angle_rad: out.steering_angle_rad,
+                mu: input.mu,
+                dt_s: self.config.cycle_dt_s,
+                steer_ok,
+                brake_ok,
+            },
+        );
+        out.steering_angle_rad = c.steering_angle_rad;
+        out.yaw_moment_nm = c.yaw_moment_nm;
+        out.brake_forces_n = c.brake_forces_n;
+        out.active_mode = match (steer_ok, brake_ok) {
+            (true, true) => Some(ControlMode::Combined),
+            (true, false) => Some(ControlMode::Steering),
+            (false, true) => Some(ControlMode::Braking),
+            (false, false) => None,
+        };
+    }
+
     /// One cycle of the whole pipeline (module docs). Never panics, never
     /// allocates; every output is finite (TTC/TTE may be +∞).
     pub fn step(&mut self, input: &StepInput) -> StepOutput {
@@ -834,6 +903,19 @@ impl Aes {
         }
 
         if regulating {
+            // The hand-back test (control::stabilisation): from the ego's
+            // own measurements, so it works without perception too.
+            events.vehicle_stable = inputs_ok
+                && is_stable(
+                    &self.config.tuning,
+                    &RoadMotion {
+                        speed_mps: input.ego.speed_mps,
+                        yaw_rate_radps: input.ego.yaw_rate_radps,
+                        lateral_velocity_mps: input.ego.lateral_velocity_mps,
+                        heading_to_road_rad: input.heading_to_road_rad,
+                        road_curvature_per_m: input.drivable.road_curvature_per_m(),
+                    },
+                );
             if let Some(m) = self.manoeuvre.as_ref() {
                 let tau = input.time_s - m.start_time_s;
                 events.manoeuvre_complete = !(tau < m.path.duration_s());
@@ -896,6 +978,7 @@ impl Aes {
         if transition.start_manoeuvre {
             out.started = self.activate_selected(input, plan_mode);
             self.controller_state = ControllerState::default();
+            self.stabilisation_state = StabilisationState::default();
         } else if transition.replan {
             out.replanned = self.activate_selected(input, plan_mode);
             if out.replanned {
@@ -919,7 +1002,9 @@ impl Aes {
         } else {
             0.0
         };
-        if self.sm_state.state == AesState::InRegulation {
+        if transition.reason == TransitionReason::Stabilising {
+            self.control_stabilisation(input, ego_pose, steer_ok, brake_ok, &mut out);
+        } else if self.sm_state.state == AesState::InRegulation {
             if let Some(m) = self.manoeuvre.as_ref() {
                 let tau = input.time_s - m.start_time_s;
                 out.manoeuvre_time_s = Some(if tau.is_finite() { tau } else { 0.0 });

@@ -457,10 +457,16 @@ impl DrivableSpace {
         };
         let grid = TimeGrid::new(clamp(start_time_s, 0.0, end), end, tuning.coarse_dt_s);
         let radius = body_radius_m(vehicle);
+        let t9 = path.duration_s();
         let mut previous: Option<(PathSample, Obb)> = None;
         for t in grid.times() {
             let sample = path.sample_at(t);
             let body = ego_body_at(&sample, vehicle, 0.0);
+            if t > t9 && self.reaches_far_end(&body) {
+                // The horizon goes on beyond the perceived space: nothing
+                // is known there (see `reaches_far_end`).
+                return None;
+            }
             let inside = match &previous {
                 None => grid.len() != 1 || self.contains_obb(&body),
                 Some((sample_prev, body_prev)) => self.interval_inside(
@@ -477,6 +483,21 @@ impl DrivableSpace {
             previous = Some((sample, body));
         }
         None
+    }
+
+    /// Whether a corner of `body` lies at or beyond the space's far end
+    /// (road arc length ≥ `length_m`). The post-manoeuvre horizon stops
+    /// checking the drivable space there: the space describes what
+    /// perception sees, and a horizon that outruns it (high speed, short
+    /// range) must not reject every path (the AES would switch itself off
+    /// at speed); the collision check still covers every target over the
+    /// whole horizon. Before t9 leaving the space through its far end is a
+    /// departure, as everywhere else.
+    pub(crate) fn reaches_far_end(&self, body: &Obb) -> bool {
+        body.corners().iter().any(|&(x, y)| {
+            let s = crate::road::to_road(x, y, self.road_curvature_per_m()).s_m;
+            !(s < self.length_m())
+        })
     }
 
     /// One interval of [`DrivableSpace::check_path_from`]: whether the

@@ -265,6 +265,8 @@ struct Lane<'a> {
     /// The previous sample and its bare body (drivable-space check).
     previous: Option<(PathSample, Obb)>,
     drivable_exit_time_s: Option<f64>,
+    /// The drivable check ended (the horizon reached the space's far end).
+    drivable_done: bool,
     collided: bool,
     collision_time_s: Option<f64>,
     target_index: Option<usize>,
@@ -315,6 +317,7 @@ pub fn evaluate_paths(
                 grid,
                 previous: None,
                 drivable_exit_time_s: None,
+                drivable_done: false,
                 collided: false,
                 collision_time_s: None,
                 target_index: None,
@@ -349,7 +352,13 @@ pub fn evaluate_paths(
             let h = lane.grid.half_window_s();
             let sample = lane.path.sample_at(t);
             let bare = ego_body_at(&sample, vehicle, 0.0);
-            if lane.drivable_exit_time_s.is_none() {
+            if !lane.drivable_done && t > lane.path.duration_s() && drivable.reaches_far_end(&bare)
+            {
+                // The horizon beyond the perceived space (as
+                // DrivableSpace::check_path_between).
+                lane.drivable_done = true;
+            }
+            if lane.drivable_exit_time_s.is_none() && !lane.drivable_done {
                 let inside = match &lane.previous {
                     None => lane.grid.len() != 1 || drivable.contains_obb(&bare),
                     Some((sample_prev, body_prev)) => drivable.interval_inside(

@@ -36,7 +36,9 @@
 //!    last verified path, no replanning (bounded in time by
 //!    [`StateMachine::step`]; [`update`] alone never ends it).
 //! 7. In InRegulation: `!active_path_valid` → replan (stay, `replan`) if
-//!    `replan_feasible`, else Aborted.
+//!    `replan_feasible`, else Aborted if `vehicle_stable`, else the
+//!    stabilisation phase of 5 (the car is not handed back yawing; once it
+//!    is stable and still no path is feasible, Aborted).
 //! 8. Outside InRegulation: `!perception_ok` or `!targets_available` →
 //!    Standby (from Monitoring and Warning; Standby stays).
 //! 9. Outside InRegulation: `system_error` or `malfunction` → no warning and
@@ -148,8 +150,9 @@ pub struct Events {
     pub manoeuvre_complete: bool,
     /// The car may be handed back: yaw-rate error, side slip and heading
     /// error to the road within the bounds of
-    /// [`crate::control::stabilisation::is_stable`]. Looked at only once the
-    /// manoeuvre is complete.
+    /// [`crate::control::stabilisation::is_stable`]. Looked at only in
+    /// regulation, once the manoeuvre is complete or its path infeasible
+    /// without a feasible replan.
     pub vehicle_stable: bool,
     /// The driver acts (steering torque, brake or accelerator beyond the
     /// override thresholds of the vehicle integration).
@@ -230,7 +233,8 @@ pub enum TransitionReason {
     /// InRegulation → Monitoring: the path is complete and the car stable.
     ManoeuvreComplete,
     /// InRegulation stays in the stabilisation phase: the path is complete
-    /// but the car is not yet stable enough to hand back.
+    /// (or became infeasible with no feasible replan) but the car is not yet
+    /// stable enough to hand back.
     Stabilising,
     /// InRegulation → Aborted: active path infeasible and no feasible replan.
     NoFeasibleReplan,
@@ -398,6 +402,10 @@ fn in_regulation(events: &Events) -> Transition {
             let mut t = to(S::InRegulation, R::Replanned);
             t.replan = true;
             return t;
+        }
+        if !events.vehicle_stable {
+            // Not handed back yawing or sliding: stabilise first.
+            return to(S::InRegulation, R::Stabilising);
         }
         return to(S::Aborted, R::NoFeasibleReplan);
     }

@@ -213,6 +213,7 @@ vocabulary!(TransitionReason, "transition reason" {
     Replanned => "replanned",
     PerceptionLostContinuing => "perception_lost_continuing",
     ManoeuvreComplete => "manoeuvre_complete",
+    Stabilising => "stabilising",
     NoFeasibleReplan => "no_feasible_replan",
     Malfunction => "malfunction",
     DriverOverride => "driver_override",

@@ -661,8 +661,9 @@ fn saturation_by_friction_and_by_threshold() {
             // With differential braking the yaw moment can shift lateral
             // force onto the axle with more grip, so the bound is η times
             // the better μ (both the same: η μ g).
-            let limit = (tuning.max_friction_utilisation * i.mu_front.max(i.mu_rear) * GRAVITY_MPS2)
-                .min(tuning.lateral_accel_threshold_at(c.speed_mps));
+            let limit =
+                (tuning.max_friction_utilisation * i.mu_front.max(i.mu_rear) * GRAVITY_MPS2)
+                    .min(tuning.lateral_accel_threshold_at(c.speed_mps));
             assert!(ay <= limit * (1.0 + 1e-12) + 1e-12, "{c:?}");
         }
     }

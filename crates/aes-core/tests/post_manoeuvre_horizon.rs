@@ -123,11 +123,16 @@ fn a_path_ending_in_a_lane_with_an_oncoming_car_is_rejected_one_ending_in_a_free
         let in_its_lane = (end.y_m - lane_y).abs() < half_widths - 0.05;
         let clear_of_it = (end.y_m - lane_y).abs() > half_widths + 0.3;
         if in_its_lane {
-            assert!(!after.feasible, "ends at y = {} next to the oncoming car", end.y_m);
+            assert!(
+                !after.feasible,
+                "ends at y = {} next to the oncoming car",
+                end.y_m
+            );
             assert_eq!(after.reason, RejectReason::Collision);
             let hit = after.collision_time_s.unwrap();
             assert!(
-                hit > path.duration_s() && hit <= path.duration_s() + tuning.post_manoeuvre_horizon_s,
+                hit > path.duration_s()
+                    && hit <= path.duration_s() + tuning.post_manoeuvre_horizon_s,
                 "collision at {hit} s, t9 {} s",
                 path.duration_s()
             );
@@ -142,7 +147,10 @@ fn a_path_ending_in_a_lane_with_an_oncoming_car_is_rejected_one_ending_in_a_free
             evaluate_path(&vehicle, &tuning, path, &with_oncoming, &drivable)
         );
     }
-    assert!(rejected >= 1 && kept >= 1, "rejected {rejected}, kept {kept}");
+    assert!(
+        rejected >= 1 && kept >= 1,
+        "rejected {rejected}, kept {kept}"
+    );
 
     // Without the horizon the checks end at t9: the oncoming car, still
     // 40 m away at t9, rejects nothing.
@@ -161,7 +169,11 @@ fn a_path_ending_in_a_lane_with_an_oncoming_car_is_rejected_one_ending_in_a_free
         .push(car(x0 - 0.5 * SPEED, lane_y, core::f64::consts::PI, SPEED))
         .unwrap();
     match monitor_active(&widest, 0.5, &vehicle, &tuning, &later, &drivable) {
-        PathValidity::Collides { time_s, target_index, .. } => {
+        PathValidity::Collides {
+            time_s,
+            target_index,
+            ..
+        } => {
             assert!(time_s > t9, "{time_s}");
             assert_eq!(target_index, 1);
         }
@@ -173,9 +185,9 @@ fn a_path_ending_in_a_lane_with_an_oncoming_car_is_rejected_one_ending_in_a_free
     );
 }
 
-/// A path whose end lane runs into the far end of the drivable space (or
-/// off a narrowing road) within the horizon is rejected by the drivable
-/// check after t9.
+/// A path whose end lane is blocked (a narrowing road, a closed lane) within
+/// the horizon is rejected by the drivable check after t9; a horizon that
+/// merely outruns the perceived space (its far end) rejects nothing.
 #[test]
 fn the_drivable_check_covers_the_horizon() {
     let vehicle = Vehicle::passenger_car();
@@ -190,9 +202,13 @@ fn the_drivable_check_covers_the_horizon() {
     .unwrap();
     let path = set.paths()[0];
     let t9 = path.duration_s();
-    // The space ends 1 s of driving after t9 (front bumper included).
-    let length = path.sample_at(t9).x_m + SPEED + vehicle.cog_to_front_bumper_m();
-    let drivable = DrivableSpace::new(LEFT, RIGHT, DEFAULT_STRIP_WIDTH_M, length, 0.0).unwrap();
+    let end = path.sample_at(t9);
+    // The end lane closes 1 s of driving after t9 (front bumper included).
+    let s_block = end.x_m + SPEED + vehicle.cog_to_front_bumper_m();
+    let mut drivable = DrivableSpace::new(LEFT, RIGHT, DEFAULT_STRIP_WIDTH_M, 250.0, 0.0).unwrap();
+    drivable
+        .block(s_block, s_block + 5.0, end.y_m - 0.5, end.y_m + 0.5)
+        .unwrap();
     let e = evaluate_path(&vehicle, &tuning, &path, &TargetSet::new(), &drivable);
     assert_eq!(e.reason, RejectReason::Drivable);
     let exit = e.drivable_exit_time_s.unwrap();
@@ -200,6 +216,16 @@ fn the_drivable_check_covers_the_horizon() {
     let mut no_horizon = tuning.clone();
     no_horizon.post_manoeuvre_horizon_s = 0.0;
     assert!(evaluate_path(&vehicle, &no_horizon, &path, &TargetSet::new(), &drivable).feasible);
+    // The perceived space ends 1 s after t9: the horizon beyond it is not
+    // a departure (nothing is known there), before t9 it would be.
+    let short = DrivableSpace::new(LEFT, RIGHT, DEFAULT_STRIP_WIDTH_M, s_block, 0.0).unwrap();
+    assert!(evaluate_path(&vehicle, &tuning, &path, &TargetSet::new(), &short).feasible);
+    let shorter =
+        DrivableSpace::new(LEFT, RIGHT, DEFAULT_STRIP_WIDTH_M, end.x_m - 5.0, 0.0).unwrap();
+    assert_eq!(
+        evaluate_path(&vehicle, &tuning, &path, &TargetSet::new(), &shorter).reason,
+        RejectReason::Drivable
+    );
 }
 
 /// After t9 a planned path continues along its end lane: constant Frenet
@@ -232,7 +258,10 @@ fn after_t9_the_path_follows_its_end_lane_on_a_curve() {
                 // to < 0.01 rad), so the offset drifts by at most that
                 // heading times the distance driven.
                 let drift = 0.01 * SPEED * 0.1 * f64::from(k);
-                assert!((d - d9).abs() <= drift, "kappa {kappa} k {k}: d {d} vs d9 {d9}");
+                assert!(
+                    (d - d9).abs() <= drift,
+                    "kappa {kappa} k {k}: d {d} vs d9 {d9}"
+                );
                 assert_eq!(s.speed_mps, end.speed_mps);
             }
         }

@@ -10,7 +10,9 @@
 //! side, cost ordering, monitoring of the active path, and the stage counts
 //! of a sparse scene.
 
-use aes_core::collision::path_check::{check_end_time_s, check_path, check_path_until, ego_body_at};
+use aes_core::collision::path_check::{
+    check_end_time_s, check_path, check_path_until, ego_body_at,
+};
 use aes_core::collision::{distance_obb_obb, intersection_test_obb_obb};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M};
 use aes_core::limits::MAX_PATHS;

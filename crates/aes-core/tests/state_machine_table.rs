@@ -42,12 +42,13 @@ enum Ev {
     NoReplan,
     Complete,
     CompleteUnstable,
+    InvalidNoReplanUnstable,
     Unstable,
     Override,
     Reset,
 }
 
-const ALL_EVENTS: [Ev; 19] = [
+const ALL_EVENTS: [Ev; 20] = [
     Ev::Nominal,
     Ev::Disable,
     Ev::Fatal,
@@ -64,6 +65,7 @@ const ALL_EVENTS: [Ev; 19] = [
     Ev::NoReplan,
     Ev::Complete,
     Ev::CompleteUnstable,
+    Ev::InvalidNoReplanUnstable,
     Ev::Unstable,
     Ev::Override,
     Ev::Reset,
@@ -92,6 +94,11 @@ fn events(ev: Ev) -> Events {
         Ev::Complete => e.manoeuvre_complete = true,
         Ev::CompleteUnstable => {
             e.manoeuvre_complete = true;
+            e.vehicle_stable = false;
+        }
+        Ev::InvalidNoReplanUnstable => {
+            e.active_path_valid = false;
+            e.replan_feasible = false;
             e.vehicle_stable = false;
         }
         Ev::Unstable => e.vehicle_stable = false,
@@ -147,6 +154,9 @@ fn expected(state: AesState, ev: Ev) -> (AesState, TransitionReason) {
         // The end of the manoeuvre (issue 12): a car that is not stable is
         // not handed back; the stabilisation phase holds it.
         (InRegulation, Ev::CompleteUnstable) => (InRegulation, R::Stabilising),
+        // An infeasible path without a replan does not hand back a yawing
+        // car either.
+        (InRegulation, Ev::InvalidNoReplanUnstable) => (InRegulation, R::Stabilising),
         (InRegulation, Ev::PerceptionFails) => (InRegulation, R::PerceptionLostContinuing),
         (InRegulation, Ev::ActivePathInvalid) => (InRegulation, R::Replanned),
         (InRegulation, Ev::ActivePathInvalidNoReplan) => (Aborted, R::NoFeasibleReplan),
@@ -543,17 +553,28 @@ fn invariants_over_all_event_combinations() {
                 // The stabilisation phase: a complete manoeuvre with a car
                 // that is not stable is never handed back, unless switched
                 // off, a fault or the driver ends it (then Off / Aborted).
-                if state == InRegulation && e.manoeuvre_complete && !e.vehicle_stable {
+                let path_ended = e.manoeuvre_complete
+                    || (e.perception_ok && !e.active_path_valid && !e.replan_feasible);
+                if state == InRegulation && path_ended && !e.vehicle_stable {
                     let ended = !e.enable || e.fatal || e.malfunction || e.driver_override;
                     if ended {
                         assert!(matches!(t.state, Off | Aborted), "{}", ctx());
                     } else {
-                        assert_eq!((t.state, t.reason), (InRegulation, R::Stabilising), "{}", ctx());
+                        assert_eq!(
+                            (t.state, t.reason),
+                            (InRegulation, R::Stabilising),
+                            "{}",
+                            ctx()
+                        );
                         assert!(!t.stop_manoeuvre && !t.replan && !t.notify_driver);
                     }
                 }
                 if t.reason == R::Stabilising {
-                    assert!(state == InRegulation && e.manoeuvre_complete && !e.vehicle_stable);
+                    assert!(state == InRegulation && path_ended && !e.vehicle_stable);
+                }
+                // Aborted for a missing replan only with a stable car.
+                if t.reason == R::NoFeasibleReplan {
+                    assert!(e.vehicle_stable, "{}", ctx());
                 }
                 // Standby and Off move at most one step up.
                 if state == Off {

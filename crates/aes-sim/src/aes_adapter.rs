@@ -24,7 +24,8 @@
 //!   no fault, no driver override;
 //! - output: the steering command when the AES steers (`active_mode` is
 //!   Steering or Combined), else the driver's; the four brake forces; the
-//!   state and the trigger figures as `aes.*` status channels.
+//!   state and the trigger figures as `aes.*` status channels
+//!   (`aes.stabilising` is 1 in the stabilisation phase after the path).
 //!
 //! Capacity: more sensed objects than `aes_core::limits::MAX_TARGETS` are
 //! refused by the core's `TargetSet`; the adapter reports the number it
@@ -34,7 +35,7 @@ use aes_core::aes::{Aes, AesConfig, EgoState, Faults, StepInput, StepOutput};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M};
 use aes_core::math::{abs, atan2, hypot};
 use aes_core::road::to_road;
-use aes_core::state_machine::AesState;
+use aes_core::state_machine::{AesState, TransitionReason};
 use aes_core::target::{Target, TargetKind as CoreKind, TargetSet};
 
 use crate::error::SimError;
@@ -251,6 +252,10 @@ impl Controller for AesController {
                 ("aes.yaw_moment_nm".into(), out.yaw_moment_nm),
                 ("aes.steering_command_rad".into(), out.steering_angle_rad),
                 ("aes.replanned".into(), flag(out.replanned)),
+                (
+                    "aes.stabilising".into(),
+                    flag(out.reason == TransitionReason::Stabilising),
+                ),
                 (
                     "aes.active_path_invalid".into(),
                     flag(out.active_path_invalid),

@@ -57,7 +57,11 @@ pub fn friction_circle_lateral_accel_mps2(
     let m = vehicle.mass_kg;
     let l = vehicle.wheelbase_m();
     let (a, b) = (vehicle.cog_to_front_axle_m, vehicle.cog_to_rear_axle_m);
-    let moment = if yaw_moment_nm > 0.0 { yaw_moment_nm } else { 0.0 };
+    let moment = if yaw_moment_nm > 0.0 {
+        yaw_moment_nm
+    } else {
+        0.0
+    };
     let side_force = 2.0 * moment / vehicle.track_width_m;
     let (front, rear) = axle_loads_n(vehicle, accel_x_mps2 - side_force / m);
     let total = front + rear;
@@ -193,7 +197,10 @@ mod tests {
             let fyr = (m * ay * a + moment) / l;
             let use_f = (fyf.hypot(fs * zf / (zf + zr))) / (t.max_friction_utilisation * mu * zf);
             let use_r = (fyr.hypot(fs * zr / (zf + zr))) / (t.max_friction_utilisation * mu * zr);
-            assert!(use_f <= 1.0 + 1e-9 && use_r <= 1.0 + 1e-9, "{use_f} {use_r}");
+            assert!(
+                use_f <= 1.0 + 1e-9 && use_r <= 1.0 + 1e-9,
+                "{use_f} {use_r}"
+            );
             if ay > 0.0 {
                 assert!((use_f.max(use_r) - 1.0).abs() < 1e-9, "{use_f} {use_r}");
             }
@@ -235,7 +242,13 @@ mod tests {
         let grip = t.max_friction_utilisation * 0.9 * GRAVITY_MPS2;
         let ax = friction_circle_deceleration_reserve_mps2(&t, 0.9, 4.0);
         assert!((ax.hypot(4.0) - grip).abs() < 1e-9);
-        assert_eq!(friction_circle_deceleration_reserve_mps2(&t, 0.9, 50.0), 0.0);
-        assert_eq!(friction_circle_deceleration_reserve_mps2(&t, 0.9, f64::NAN), 0.0);
+        assert_eq!(
+            friction_circle_deceleration_reserve_mps2(&t, 0.9, 50.0),
+            0.0
+        );
+        assert_eq!(
+            friction_circle_deceleration_reserve_mps2(&t, 0.9, f64::NAN),
+            0.0
+        );
     }
 }

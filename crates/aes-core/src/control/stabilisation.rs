@@ -258,7 +258,11 @@ pub fn stabilise(
     } else {
         0.0
     };
-    let r_error = if finite { r_ref - m.yaw_rate_radps } else { 0.0 };
+    let r_error = if finite {
+        r_ref - m.yaw_rate_radps
+    } else {
+        0.0
+    };
 
     // Steering.
     let steering_angle_rad = if input.steer_ok && finite {
@@ -354,9 +358,12 @@ mod tests {
         let b = stability_bounds(&t, v);
         let tp = t.post_manoeuvre_horizon_s;
         // The three terms of the drift bound add up to d_h exactly.
-        let drift =
-            v * (b.heading_error_rad + b.side_slip_rad) * tp + 0.5 * v * b.yaw_rate_error_radps * tp * tp;
-        assert!((drift - t.handback_lateral_drift_m).abs() < 1e-12, "{drift}");
+        let drift = v * (b.heading_error_rad + b.side_slip_rad) * tp
+            + 0.5 * v * b.yaw_rate_error_radps * tp * tp;
+        assert!(
+            (drift - t.handback_lateral_drift_m).abs() < 1e-12,
+            "{drift}"
+        );
         // Faster cars get tighter bounds; a slow one is capped.
         assert!(stability_bounds(&t, 30.0).heading_error_rad < b.heading_error_rad);
         let slow = stability_bounds(&t, 2.5);
@@ -433,6 +440,9 @@ mod tests {
         bad.mu = f64::INFINITY;
         let out = stabilise(&vehicle, &tuning, &mut StabilisationState::default(), &bad);
         assert!(out.steering_angle_rad.is_finite());
-        assert!(out.brake_forces_n.iter().all(|f| f.is_finite() && *f >= 0.0));
+        assert!(out
+            .brake_forces_n
+            .iter()
+            .all(|f| f.is_finite() && *f >= 0.0));
     }
 }

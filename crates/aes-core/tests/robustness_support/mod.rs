@@ -147,8 +147,14 @@ impl Sim {
             ego: self.ego,
             targets,
             // 200 m: a path and its post-manoeuvre horizon at 20 m/s.
-            drivable: DrivableSpace::new(5.25 - self.ego.y_m, -1.75 - self.ego.y_m, 0.5, 200.0, 0.0)
-                .unwrap(),
+            drivable: DrivableSpace::new(
+                5.25 - self.ego.y_m,
+                -1.75 - self.ego.y_m,
+                0.5,
+                200.0,
+                0.0,
+            )
+            .unwrap(),
             heading_to_road_rad: self.ego.heading_rad,
             driver_steering_angle_rad: self.wheel_angle_rad,
             driver_override: false,
