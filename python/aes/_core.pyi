@@ -1385,6 +1385,10 @@ class Scenario:
 class SimulationRun:
     """One finished closed-loop run (see :func:`run_scenario`)."""
 
+    STATE_NAMES: ClassVar[tuple[_State, ...]]
+    """The AES state words in code order: ``status.aes.state`` holds the index
+    into this tuple."""
+
     @property
     def controller(self) -> Literal["aes", "aeb", "none"]:
         """Which controller drove the run."""
@@ -1400,6 +1404,11 @@ class SimulationRun:
     def summary(self) -> dict[str, Any]:
         """A copy of the summary (collision, impact speed, distances, extrema,
         activation time, ...)."""
+    @property
+    def metrics(self) -> dict[str, Any]:
+        """A copy of the run's key figures, computed in Rust (the keys of
+        ``aes simulate --json`` without ``mode`` and the ``aeb_baseline_*``
+        figures; ∞ and "not applicable" as None)."""
     @property
     def plans(self) -> list[dict[str, Any]]:
         """The path sets the AES acted on (``kind`` "trigger", "replan" or

@@ -9,11 +9,11 @@
 //!   vehicle frame with zero yaw rate and acceleration (the simulator's
 //!   sensor delivers no more); its speed is |v| and its heading the
 //!   direction of its velocity when moving (≥ [`MOVING_SPEED_MPS`]), else
-//!   the box heading; a stationary `object` gets speed 0 (the core's
+//!   the box heading; a `static` target gets speed 0 (the core's
 //!   `Static` must not move). Sensed static obstacles are added as `Static`
 //!   targets (so that the collision check sees a parked car on the road);
 //! - drivable space: the road edges relative to the CoG
-//!   ([`crate::runner::RoadGeometry`]), strips of
+//!   ([`crate::interface::RoadGeometry`]), strips of
 //!   [`aes_core::drivable::DEFAULT_STRIP_WIDTH_M`], length
 //!   [`DRIVABLE_LENGTH_M`] (shortened on curved roads so that |κ|·length ≤
 //!   1.5), curvature at the ego's offset; each sensed obstacle blocks its
@@ -24,23 +24,25 @@
 //!   no fault, no driver override;
 //! - output: the steering command when the AES steers (`active_mode` is
 //!   Steering or Combined), else the driver's; the four brake forces; the
-//!   state and the trigger figures as `aes.*` status channels
-//!   (`aes.stabilising` is 1 in the stabilisation phase after the path).
+//!   state and the trigger figures as `aes.*` status channels.
 //!
 //! Capacity: more sensed objects than `aes_core::limits::MAX_TARGETS` are
 //! refused by the core's `TargetSet`; the adapter reports the number it
 //! could not pass as `aes.adapter_dropped`.
+
+use std::borrow::Cow;
 
 use aes_core::aes::{Aes, AesConfig, EgoState, Faults, StepInput, StepOutput};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M};
 use aes_core::math::{abs, atan2, hypot};
 use aes_core::road::to_road;
 use aes_core::state_machine::{AesState, TransitionReason};
-use aes_core::target::{Target, TargetKind as CoreKind, TargetSet};
+use aes_core::target::{Target, TargetKind, TargetSet};
 
 use crate::error::SimError;
-use crate::runner::{ActuatorRequest, Controller, ControllerInput};
-use crate::scenario::{ControlMode, Scenario, TargetKind};
+use crate::interface::{ActuatorRequest, Controller, ControllerInput};
+use crate::perception::SensedTarget;
+use crate::scenario::{ControlMode, Scenario};
 
 /// Below this speed a sensed target is treated as standing (its heading is
 /// its box's), m/s.
@@ -48,21 +50,41 @@ pub const MOVING_SPEED_MPS: f64 = 0.1;
 
 /// Length of the drivable space handed to the AES on a straight road, m:
 /// the longest path and its post-manoeuvre horizon at the highest speed
-/// simulated (28 m/s × (t9 ≈ 6 s + 2 s) ≈ 225 m), rounded up; the checks
-/// reject a path whose body leaves the space, also beyond its far end.
+/// simulated (28 m/s × (t9 ≈ 6 s + 2 s) ≈ 225 m), rounded up (the simulator
+/// knows the road; the horizon's drivable check stops at the far end of a
+/// shorter space).
 pub const DRIVABLE_LENGTH_M: f64 = 250.0;
 
-/// Numeric code of an AES state for the `aes.state` channel: Off 0,
-/// Standby 1, Monitoring 2, Warning 3, InRegulation 4, Aborted 5.
+/// Numeric code of an AES state for the `aes.state` channel: its position
+/// in `AesState::NAMES` (`AesState::index`): off 0, standby 1,
+/// monitoring 2, warning 3, in_regulation 4, aborted 5.
 #[must_use]
 pub fn state_code(state: AesState) -> f64 {
-    match state {
-        AesState::Off => 0.0,
-        AesState::Standby => 1.0,
-        AesState::Monitoring => 2.0,
-        AesState::Warning => 3.0,
-        AesState::InRegulation => 4.0,
-        AesState::Aborted => 5.0,
+    aes_core::math::to_f64(state.index())
+}
+
+/// A sensed target as the core's CTRA target in the current vehicle frame
+/// (see the module docs: zero yaw rate and acceleration; the heading of
+/// its velocity when moving, else its box's; a `Static` target or one
+/// below [`MOVING_SPEED_MPS`] stands).
+#[must_use]
+pub fn core_target(t: &SensedTarget) -> Target {
+    let speed = hypot(t.vx_mps, t.vy_mps);
+    let standing = t.kind == TargetKind::Static || speed < MOVING_SPEED_MPS;
+    Target {
+        x_m: t.x_m,
+        y_m: t.y_m,
+        heading_rad: if standing {
+            t.heading_rad
+        } else {
+            atan2(t.vy_mps, t.vx_mps)
+        },
+        speed_mps: if standing { 0.0 } else { speed },
+        length_m: t.length_m,
+        width_m: t.width_m,
+        yaw_rate_radps: 0.0,
+        accel_mps2: 0.0,
+        kind: t.kind,
     }
 }
 
@@ -72,6 +94,7 @@ pub struct AesController {
     aes: Aes,
     targets: TargetSet,
     last: Option<StepOutput>,
+    stepped: bool,
 }
 
 impl AesController {
@@ -83,13 +106,14 @@ impl AesController {
     /// field it names).
     pub fn new(scenario: &Scenario) -> Result<Self, SimError> {
         let mut config = AesConfig::standard(scenario.ego.vehicle, scenario.tuning.clone());
-        config.mode = scenario.control_mode.into();
+        config.mode = scenario.control_mode;
         config.cycle_dt_s = 1.0 / scenario.controller_rate_hz;
         let aes = Aes::new(config).map_err(|e| SimError::config(e.field(), e.to_string()))?;
         Ok(Self {
             aes,
             targets: TargetSet::new(),
             last: None,
+            stepped: false,
         })
     }
 
@@ -105,34 +129,22 @@ impl AesController {
         self.last.as_ref()
     }
 
+    /// Whether the last [`Controller::step`] ran the AES (false before the
+    /// first cycle and when the cycle had no drivable space, see
+    /// `aes.adapter_no_drivable_space`): [`Self::last_output`] is this
+    /// cycle's output exactly when this is true.
+    #[must_use]
+    pub fn stepped(&self) -> bool {
+        self.stepped
+    }
+
     /// Fills the target set from the sensed targets and obstacles; returns
     /// how many did not fit.
     fn fill_targets(&mut self, input: &ControllerInput) -> usize {
         self.targets.clear();
         let mut dropped: usize = 0;
         for t in &input.targets {
-            let speed = hypot(t.vx_mps, t.vy_mps);
-            let standing = t.kind == TargetKind::Object || speed < MOVING_SPEED_MPS;
-            let target = Target {
-                x_m: t.x_m,
-                y_m: t.y_m,
-                heading_rad: if standing {
-                    t.heading_rad
-                } else {
-                    atan2(t.vy_mps, t.vx_mps)
-                },
-                speed_mps: if standing { 0.0 } else { speed },
-                length_m: t.length_m,
-                width_m: t.width_m,
-                yaw_rate_radps: 0.0,
-                accel_mps2: 0.0,
-                kind: if t.kind == TargetKind::Object {
-                    CoreKind::Static
-                } else {
-                    t.kind.into()
-                },
-            };
-            if self.targets.push(target).is_err() {
+            if self.targets.push(core_target(t)).is_err() {
                 dropped = dropped.saturating_add(1);
             }
         }
@@ -200,6 +212,7 @@ impl Controller for AesController {
 
     fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest {
         let dropped = self.fill_targets(input);
+        self.stepped = false;
         let Some(drivable) = Self::drivable(input) else {
             return ActuatorRequest {
                 status: vec![("aes.adapter_no_drivable_space".into(), 1.0)],
@@ -232,61 +245,140 @@ impl Controller for AesController {
         };
         let out = self.aes.step(&step_input);
         self.last = Some(out);
+        self.stepped = true;
         let steers = matches!(
             out.active_mode,
             Some(
                 aes_core::control::ControlMode::Steering | aes_core::control::ControlMode::Combined
             )
         );
-        let flag = |b: bool| if b { 1.0 } else { 0.0 };
         ActuatorRequest {
             road_wheel_angle_rad: steers.then_some(out.steering_angle_rad),
             brake_force_n: out.brake_forces_n,
             intervening: out.state.is_intervening(),
-            status: vec![
-                ("aes.state".into(), state_code(out.state)),
-                ("aes.ttc_s".into(), out.ttc_s),
-                ("aes.tte_s".into(), out.tte_s),
-                ("aes.lateral_error_m".into(), out.lateral_error_m),
-                ("aes.heading_error_rad".into(), out.heading_error_rad),
-                ("aes.yaw_moment_nm".into(), out.yaw_moment_nm),
-                ("aes.steering_command_rad".into(), out.steering_angle_rad),
-                ("aes.replanned".into(), flag(out.replanned)),
-                (
-                    "aes.stabilising".into(),
-                    flag(out.reason == TransitionReason::Stabilising),
-                ),
-                (
-                    "aes.active_path_invalid".into(),
-                    flag(out.active_path_invalid),
-                ),
-                (
-                    "aes.paths_planned".into(),
-                    aes_core::math::to_f64(out.paths_planned),
-                ),
-                (
-                    "aes.paths_feasible".into(),
-                    aes_core::math::to_f64(out.paths_feasible),
-                ),
-                (
-                    "aes.targets_in_range".into(),
-                    aes_core::math::to_f64(out.targets_in_range),
-                ),
-                (
-                    "aes.adapter_dropped".into(),
-                    aes_core::math::to_f64(dropped),
-                ),
-                (
-                    "aes.manoeuvre_time_s".into(),
-                    out.manoeuvre_time_s.unwrap_or(f64::NAN),
-                ),
-            ],
+            status: AesStatus::of(&out, dropped).channels().collect(),
         }
     }
 }
 
-/// The scenario's control mode as the core's.
+/// The AES's status of one cycle: the `aes.*` status channels
+/// ([`Self::CHANNELS`], values by position in [`Self::values`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AesStatus {
+    /// State after the cycle (channel: [`state_code`]).
+    pub state: AesState,
+    /// TTC of the selected path, s (∞ in regulation).
+    pub ttc_s: f64,
+    /// TTE of the selected path, s.
+    pub tte_s: f64,
+    /// Lateral tracking error, m.
+    pub lateral_error_m: f64,
+    /// Heading tracking error, rad.
+    pub heading_error_rad: f64,
+    /// Yaw moment command, N·m.
+    pub yaw_moment_nm: f64,
+    /// Steering command, rad.
+    pub steering_command_rad: f64,
+    /// Switched to a replanned path this cycle.
+    pub replanned: bool,
+    /// The active path failed its validity check this cycle.
+    pub active_path_invalid: bool,
+    /// Paths planned this cycle.
+    pub paths_planned: usize,
+    /// Of which feasible.
+    pub paths_feasible: usize,
+    /// Targets within range.
+    pub targets_in_range: usize,
+    /// Sensed objects the adapter could not pass (capacity).
+    pub adapter_dropped: usize,
+    /// Time since the manoeuvre started, s (NaN outside one).
+    pub manoeuvre_time_s: Option<f64>,
+    /// In the stabilisation phase after the path (the transition reason
+    /// `stabilising`): the AES holds the car along the road until it is
+    /// stable enough to hand back.
+    pub stabilising: bool,
+}
+
+impl AesStatus {
+    /// The channel names (without the runner's `status.` prefix), in the
+    /// order of [`Self::values`].
+    pub const CHANNELS: [&'static str; 15] = [
+        "aes.state",
+        "aes.ttc_s",
+        "aes.tte_s",
+        "aes.lateral_error_m",
+        "aes.heading_error_rad",
+        "aes.yaw_moment_nm",
+        "aes.steering_command_rad",
+        "aes.replanned",
+        "aes.active_path_invalid",
+        "aes.paths_planned",
+        "aes.paths_feasible",
+        "aes.targets_in_range",
+        "aes.adapter_dropped",
+        "aes.manoeuvre_time_s",
+        "aes.stabilising",
+    ];
+
+    /// The status of the cycle that gave `out`, with `dropped` objects the
+    /// adapter could not pass.
+    #[must_use]
+    pub fn of(out: &StepOutput, dropped: usize) -> Self {
+        Self {
+            state: out.state,
+            ttc_s: out.ttc_s,
+            tte_s: out.tte_s,
+            lateral_error_m: out.lateral_error_m,
+            heading_error_rad: out.heading_error_rad,
+            yaw_moment_nm: out.yaw_moment_nm,
+            steering_command_rad: out.steering_angle_rad,
+            replanned: out.replanned,
+            active_path_invalid: out.active_path_invalid,
+            paths_planned: out.paths_planned,
+            paths_feasible: out.paths_feasible,
+            targets_in_range: out.targets_in_range,
+            adapter_dropped: dropped,
+            manoeuvre_time_s: out.manoeuvre_time_s,
+            stabilising: out.reason == TransitionReason::Stabilising,
+        }
+    }
+
+    /// The channel values, in the order of [`Self::CHANNELS`] (flags 0/1,
+    /// counts as floats, no manoeuvre time as NaN).
+    #[must_use]
+    pub fn values(&self) -> [f64; 15] {
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        [
+            state_code(self.state),
+            self.ttc_s,
+            self.tte_s,
+            self.lateral_error_m,
+            self.heading_error_rad,
+            self.yaw_moment_nm,
+            self.steering_command_rad,
+            flag(self.replanned),
+            flag(self.active_path_invalid),
+            aes_core::math::to_f64(self.paths_planned),
+            aes_core::math::to_f64(self.paths_feasible),
+            aes_core::math::to_f64(self.targets_in_range),
+            aes_core::math::to_f64(self.adapter_dropped),
+            self.manoeuvre_time_s.unwrap_or(f64::NAN),
+            flag(self.stabilising),
+        ]
+    }
+
+    /// (name, value) pairs for [`ActuatorRequest::status`] (names borrowed).
+    pub fn channels(&self) -> impl Iterator<Item = (Cow<'static, str>, f64)> {
+        Self::CHANNELS
+            .into_iter()
+            .zip(self.values())
+            .map(|(name, value)| (Cow::Borrowed(name), value))
+    }
+}
+
+/// The scenario's control mode as the core's (the same type since the
+/// simulator uses the core's enum; kept for callers of the old API).
 #[must_use]
 pub fn core_mode(mode: ControlMode) -> aes_core::control::ControlMode {
-    mode.into()
+    mode
 }
