@@ -290,7 +290,10 @@ def test_standing_pedestrian_narrow_paths_collide_wider_ones_pass(vehicle, tunin
 def test_proximity_cost_is_the_mean_of_exp_minus_distance(vehicle, tuning):
     """C_proximity = K_prox · Σ wₖ exp(−d_k/d_ref) / Σ wₖ over the coarse grid
     (trapezoidal weights), d_k the exact distance between the bare body and
-    the nearest target, recomputed here with obb_distance."""
+    the nearest target, recomputed here with obb_distance. Over [0, t9]: no
+    post-manoeuvre horizon (its samples follow the end lane, which
+    ``Path.sample`` does not cover)."""
+    tuning = tuning.replace(post_manoeuvre_horizon_s=0.0)
     paths = plan(vehicle, tuning, 5.25, -5.25)
     targets = [pedestrian(30.0, 0.0), aes.Target(x_m=45.0, y_m=-3.5, heading_rad=0.0, speed_mps=3.0, length_m=1.8, width_m=0.6, kind="cyclist")]
     evals = aes.evaluate_paths(vehicle, tuning, paths, targets, space(5.25, -5.25))
@@ -347,6 +350,8 @@ def test_blocked_left_side_is_rejected_as_drivable(vehicle, tuning):
 
 
 def test_stage_counts_sum_to_samples_times_targets(vehicle, tuning):
+    # Over [0, t9] (the grid of Path.sample): no post-manoeuvre horizon.
+    tuning = tuning.replace(post_manoeuvre_horizon_s=0.0)
     paths = plan(vehicle, tuning)
     targets = [pedestrian(30.0, 0.0), aes.Target(x_m=60.0, y_m=4.5, heading_rad=0.0, speed_mps=0.0, length_m=4.5, width_m=1.8, kind="static"), pedestrian(45.0, -4.0, 0.0, 1.0)]
     evals = aes.evaluate_paths(vehicle, tuning, paths, targets, space())

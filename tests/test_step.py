@@ -260,11 +260,19 @@ def test_target_moving_into_the_active_path_forces_a_replan(evasion):
     assert r.min_clearance_m > 0.0
 
 
-def test_no_feasible_replan_aborts_and_releases_the_commands(evasion):
-    r = run(STANDING, 4.0, change=(trigger_time(evasion) + 0.3, 0.0, 2.0))
-    abort = r.first("aborted")
-    o = r.outputs[abort]
-    assert o.reason == "no_feasible_replan"
+def test_no_feasible_replan_stabilises_then_hands_back_and_releases_the_commands(evasion):
+    # The pedestrian rushes into the path mid-swerve: no replan avoids it.
+    # The yawing car is not handed back at once (issue 12): the
+    # stabilisation phase brakes and holds it along the road until it is
+    # stable; then the commands are released.
+    r = run(STANDING, 10.0, change=(trigger_time(evasion) + 0.3, 0.0, 2.0))
+    k = next(i for i, o in enumerate(r.outputs) if o.active_path_invalid and o.reason == "stabilising")
+    assert r.outputs[k].state == "in_regulation"
+    assert np.sum(r.outputs[k].brake_forces_n) > 0.0
+    assert "aborted" not in r.states[:k]
+    end = next(i for i in range(k, len(r.outputs)) if r.outputs[i].state != "in_regulation")
+    o = r.outputs[end]
+    assert o.reason in ("manoeuvre_complete", "no_feasible_replan")
     assert o.yaw_moment_nm == 0.0 and np.all(o.brake_forces_n == 0.0)
 
 

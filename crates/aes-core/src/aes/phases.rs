@@ -305,6 +305,8 @@ impl Aes {
             let tau = input.time_s - m.start_time_s;
             out.manoeuvre_time_s = Some(if tau.is_finite() { tau } else { 0.0 });
         }
+        let steer = health.steer_ok && self.config.mode != ControlMode::Braking;
+        let brake = health.brake_ok && self.config.mode != ControlMode::Steering;
         let c = stabilise(
             &self.config.vehicle,
             &self.config.tuning,
@@ -317,14 +319,16 @@ impl Aes {
                 measured_steering_angle_rad: out.steering_angle_rad,
                 mu: input.mu,
                 dt_s: self.config.cycle_dt_s,
-                steer_ok: health.steer_ok,
-                brake_ok: health.brake_ok,
+                // Only the actuation the AES is configured for (braking-only
+                // never steers, steering-only never brakes).
+                steer_ok: steer,
+                brake_ok: brake,
             },
         );
         out.steering_angle_rad = c.steering_angle_rad;
         out.yaw_moment_nm = c.yaw_moment_nm;
         out.brake_forces_n = c.brake_forces_n;
-        out.active_mode = match (health.steer_ok, health.brake_ok) {
+        out.active_mode = match (steer, brake) {
             (true, true) => Some(ControlMode::Combined),
             (true, false) => Some(ControlMode::Steering),
             (false, true) => Some(ControlMode::Braking),
