@@ -9,16 +9,21 @@
 //! - A Python value of the wrong type → `TypeError` naming the argument:
 //!   `"speed_mps: expected a real number (int or float), got str"`.
 //!
+//! - A keyword argument a class does not have, or a missing required one →
+//!   `TypeError` naming it (with a "did you mean" hint).
+//! - A file that cannot be read or written → `OSError` (its errno subclass).
+//!
 //! `InputError` instances carry `field` (str) and `path` (str or None)
 //! attributes so that callers can react to the exact input that was wrong.
 
+use std::io;
 use std::path::Path;
 
 use aes_core::AesError;
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
-pyo3::create_exception!(
+pyo3_stub_gen::create_exception!(
     aes._core,
     InputError,
     PyValueError,
@@ -27,6 +32,35 @@ pyo3::create_exception!(
      argument or field, as the Python keyword spells it) and ``path`` (the\n\
      TOML file involved, or None)."
 );
+
+// The instance attributes of `InputError` in the stub.
+pyo3_stub_gen::inventory::submit! {
+    pyo3_stub_gen::type_info::PyMethodsInfo {
+        struct_id: std::any::TypeId::of::<InputError>,
+        attrs: &[
+            pyo3_stub_gen::type_info::MemberInfo {
+                name: "field",
+                r#type: <String as pyo3_stub_gen::PyStubType>::type_output,
+                doc: "The offending argument or field, as the Python keyword spells it.",
+                default: None,
+                deprecated: None,
+            },
+            pyo3_stub_gen::type_info::MemberInfo {
+                name: "path",
+                r#type: <Option<String> as pyo3_stub_gen::PyStubType>::type_output,
+                doc: "The TOML file involved, or None.",
+                default: None,
+                deprecated: None,
+            },
+        ],
+        getters: &[],
+        setters: &[],
+        methods: &[],
+        file: file!(),
+        line: line!(),
+        column: column!(),
+    }
+}
 
 /// An [`InputError`] with message `"{field}: {message}"` (plus the file, when
 /// `path` is given) and the `field`/`path` attributes set.
@@ -162,9 +196,120 @@ fn key_before(source: &str, offset: usize) -> Option<String> {
     }
 }
 
+/// A `RuntimeError` for a failure inside the binding itself (not the
+/// caller's input), e.g. a worker thread of a batch that did not finish.
+pub fn internal_error(message: &str) -> PyErr {
+    pyo3::exceptions::PyRuntimeError::new_err(message.to_owned())
+}
+
+/// `TypeError` for a keyword argument `class()` does not have.
+pub fn unexpected_keyword(class: &str, name: &str, valid: &[&str]) -> PyErr {
+    let hint = closest(name, valid)
+        .map(|c| format!(" (did you mean '{c}'?)"))
+        .unwrap_or_default();
+    PyTypeError::new_err(format!(
+        "{name}: unexpected keyword argument of {class}(){hint}"
+    ))
+}
+
+/// `TypeError` for a required keyword argument that was not given.
+pub fn missing_keyword(class: &str, name: &str) -> PyErr {
+    PyTypeError::new_err(format!(
+        "{name}: missing required keyword argument of {class}()"
+    ))
+}
+
+/// The valid name sharing the longest prefix with `name` (at least 4
+/// characters), for "did you mean" hints.
+fn closest<'v>(name: &str, valid: &[&'v str]) -> Option<&'v str> {
+    let common = |v: &str| {
+        v.chars()
+            .zip(name.chars())
+            .take_while(|(a, b)| a == b)
+            .count()
+    };
+    valid
+        .iter()
+        .copied()
+        .max_by_key(|v| common(v))
+        .filter(|v| common(v) >= 4)
+}
+
+/// An `OSError` built as `OSError(errno, strerror, filename)`, which Python
+/// turns into the errno's subclass (`FileNotFoundError`, `IsADirectoryError`,
+/// `PermissionError`, ...).
+pub fn io_error(path: &Path, err: &io::Error) -> PyErr {
+    let filename = path.display().to_string();
+    match err.raw_os_error() {
+        Some(errno) => {
+            // Rust appends " (os error N)" to the C library's message.
+            let text = err.to_string();
+            let strerror = text.split(" (os error").next().unwrap_or(&text).to_owned();
+            PyOSError::new_err((errno, strerror, filename))
+        }
+        None if err.kind() == io::ErrorKind::InvalidData => {
+            input_error("toml", "the file is not valid UTF-8", Some(path))
+        }
+        None => PyOSError::new_err(format!("{filename}: {err}")),
+    }
+}
+
+/// Names of the catalog scenarios, comma-separated.
+fn catalog_names() -> String {
+    aes_sim::catalog::catalog()
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Converts a simulator error (see the module docs).
+pub fn sim_error(err: &aes_sim::SimError) -> PyErr {
+    match err {
+        aes_sim::SimError::Scenario {
+            file,
+            field,
+            message,
+        } => {
+            // An empty field is the document itself (a TOML syntax error
+            // before any key): named `toml`, as for the configuration files.
+            let field = if field.is_empty() { "toml" } else { field };
+            input_error(field, message, Some(Path::new(file)))
+        }
+        aes_sim::SimError::UnknownScenario { name } => input_error(
+            "scenario",
+            &format!(
+                "unknown scenario `{name}`: give a .toml file or one of {}",
+                catalog_names()
+            ),
+            None,
+        ),
+        aes_sim::SimError::Config { field, message } => {
+            let rule = message
+                .strip_prefix(field.as_str())
+                .and_then(|rest| rest.strip_prefix(": "))
+                .unwrap_or(message);
+            input_error(field, rule, None)
+        }
+        aes_sim::SimError::Io { file, message } => PyOSError::new_err(format!("{file}: {message}")),
+        other => input_error("scenario", &other.to_string(), None),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn closest_name_needs_a_real_prefix() {
+        let valid = ["mass_kg", "max_road_wheel_angle_rad", "length_m"];
+        assert_eq!(closest("mass", &valid), Some("mass_kg"));
+        assert_eq!(
+            closest("max_road_wheel_rate", &valid),
+            Some("max_road_wheel_angle_rad")
+        );
+        assert_eq!(closest("foo", &valid), None);
+    }
 
     #[test]
     fn key_is_read_back_from_the_line() {
