@@ -93,6 +93,7 @@ use heapless::Vec;
 
 use crate::capability::Scenario;
 use crate::conditioning::{Conditioning, TimeState};
+use crate::control::stabilisation::StabilisationState;
 use crate::control::{ControlMode, ControllerState};
 use crate::drivable::DrivableSpace;
 use crate::error::AesError;
@@ -142,6 +143,8 @@ pub struct Aes {
     state_machine: StateMachine,
     sm_state: StateMachineState,
     controller_state: ControllerState,
+    /// Memory of the stabilisation phase after the path.
+    stabilisation_state: StabilisationState,
     path_set: PathSet,
     evaluations: Vec<PathEvaluation, MAX_PATHS>,
     selected: Option<usize>,
@@ -224,6 +227,7 @@ impl Aes {
             state_machine,
             sm_state: StateMachineState::new(),
             controller_state: ControllerState::default(),
+            stabilisation_state: StabilisationState::default(),
             path_set: PathSet::new(),
             evaluations: Vec::new(),
             selected: None,
@@ -286,6 +290,7 @@ impl Aes {
     pub fn reset(&mut self) {
         self.sm_state = StateMachineState::new();
         self.controller_state = ControllerState::default();
+        self.stabilisation_state = StabilisationState::default();
         self.path_set.clear();
         self.evaluations.clear();
         self.selected = None;
@@ -356,6 +361,7 @@ impl Aes {
             active_path: monitor.active_path,
             replan: monitor.replan,
             manoeuvre_complete: monitor.manoeuvre_complete,
+            vehicle_stable: cond.inputs_ok && self.vehicle_stable(input),
             driver_override: input.driver_override,
         };
         let decision = self.decide(input, &events, health.plan_mode);

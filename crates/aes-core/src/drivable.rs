@@ -437,13 +437,40 @@ impl DrivableSpace {
         tuning: &Tuning,
         start_time_s: f64,
     ) -> Option<f64> {
-        let end = path.duration_s();
+        self.check_path_between(path, vehicle, tuning, start_time_s, path.duration_s())
+    }
+
+    /// As [`DrivableSpace::check_path_from`] up to path time `end_time_s`
+    /// instead of t9 (a non-finite or negative end is 0; the start is
+    /// clamped to [0, end]); after t9 the path continues along its end lane
+    /// (the post-manoeuvre horizon,
+    /// [`crate::collision::path_check::check_end_time_s`]).
+    #[must_use]
+    pub fn check_path_between(
+        &self,
+        path: &Path,
+        vehicle: &Vehicle,
+        tuning: &Tuning,
+        start_time_s: f64,
+        end_time_s: f64,
+    ) -> Option<f64> {
+        let end = if end_time_s.is_finite() && end_time_s > 0.0 {
+            end_time_s
+        } else {
+            0.0
+        };
         let grid = TimeGrid::new(clamp(start_time_s, 0.0, end), end, tuning.coarse_dt_s);
         let radius = body_radius_m(vehicle);
+        let t9 = path.duration_s();
         let mut previous: Option<(PathSample, Obb)> = None;
         for t in grid.times() {
             let sample = path.sample_at(t);
             let body = ego_body_at(&sample, vehicle, 0.0);
+            if t > t9 && self.reaches_far_end(&body) {
+                // The horizon goes on beyond the perceived space: nothing
+                // is known there (see `reaches_far_end`).
+                return None;
+            }
             let inside = match &previous {
                 None => grid.len() != 1 || self.contains_obb(&body),
                 Some((sample_prev, body_prev)) => self.interval_inside(
@@ -460,6 +487,21 @@ impl DrivableSpace {
             previous = Some((sample, body));
         }
         None
+    }
+
+    /// Whether a corner of `body` lies at or beyond the space's far end
+    /// (road arc length ≥ `length_m`). The post-manoeuvre horizon stops
+    /// checking the drivable space there: the space describes what
+    /// perception sees, and a horizon that outruns it (high speed, short
+    /// range) must not reject every path (the AES would switch itself off
+    /// at speed); the collision check still covers every target over the
+    /// whole horizon. Before t9 leaving the space through its far end is a
+    /// departure, as everywhere else.
+    pub(crate) fn reaches_far_end(&self, body: &Obb) -> bool {
+        body.corners().iter().any(|&(x, y)| {
+            let s = crate::road::to_road(x, y, self.road_curvature_per_m()).s_m;
+            !(s < self.length_m())
+        })
     }
 
     /// One interval of [`DrivableSpace::check_path_from`]: whether the

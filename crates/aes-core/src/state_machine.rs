@@ -25,13 +25,22 @@
 //!    is nothing to abort outside a manoeuvre).
 //! 3. In InRegulation: `malfunction` → Aborted (a fault prevents completion).
 //! 4. In InRegulation: `driver_override` → Aborted (the driver takes over).
-//! 5. In InRegulation: `manoeuvre_complete` → Monitoring.
+//! 5. In InRegulation: `manoeuvre_complete` → Monitoring if
+//!    `vehicle_stable`, else stay in the **stabilisation phase**
+//!    ([`TransitionReason::Stabilising`]: the path is driven to its end, the
+//!    car is not yet stable enough to hand back; motion control holds it
+//!    along the road and brakes, [`crate::control::stabilisation`]). The
+//!    AES never hands a yawing or sliding car back to the driver; the
+//!    driver's override and the faults of 1–4 still end it.
 //! 6. In InRegulation: `!perception_ok` → stay, continue open loop on the
 //!    last verified path, no replanning (bounded in time by
 //!    [`StateMachine::step`]; [`update`] alone never ends it).
 //! 7. In InRegulation, the check of the active path ([`Check`]):
 //!    - `Failed` → replan (stay, `replan`) if the replan `Passed`, else
-//!      Aborted (a replan that `Failed` or was `NotChecked` is no path),
+//!      Aborted if `vehicle_stable` (a replan that `Failed` or was
+//!      `NotChecked` is no path), else the stabilisation phase of 5 (the car
+//!      is not handed back yawing; once it is stable and still no path is
+//!      feasible, Aborted),
 //!    - `NotChecked` → Aborted as a malfunction: with perception working
 //!      and the manoeuvre not complete the path must be checked every cycle;
 //!      a cycle that did not check it cannot vouch for it,
@@ -196,6 +205,12 @@ pub struct Events {
     pub replan: Check,
     /// In regulation: the manoeuvre is complete (end of the path, t9 reached).
     pub manoeuvre_complete: bool,
+    /// The car may be handed back: yaw-rate error, side slip and heading
+    /// error to the road within the bounds of
+    /// [`crate::control::stabilisation::is_stable`]. Looked at only in
+    /// regulation, once the manoeuvre is complete or its path infeasible
+    /// without a feasible replan.
+    pub vehicle_stable: bool,
     /// The driver acts (steering torque, brake or accelerator beyond the
     /// override thresholds of the vehicle integration).
     pub driver_override: bool,
@@ -222,6 +237,7 @@ impl Events {
             active_path: Check::NotChecked,
             replan: Check::NotChecked,
             manoeuvre_complete: false,
+            vehicle_stable: true,
             driver_override: false,
         }
     }
@@ -273,8 +289,12 @@ pub enum TransitionReason {
     /// InRegulation stays on the last verified path, open loop with respect
     /// to perception, because perception failed.
     PerceptionLostContinuing,
-    /// InRegulation → Monitoring.
+    /// InRegulation → Monitoring: the path is complete and the car stable.
     ManoeuvreComplete,
+    /// InRegulation stays in the stabilisation phase: the path is complete
+    /// (or became infeasible with no feasible replan) but the car is not yet
+    /// stable enough to hand back.
+    Stabilising,
     /// InRegulation → Aborted: active path infeasible and no feasible replan.
     NoFeasibleReplan,
     /// InRegulation → Aborted: a malfunction prevents completion.
@@ -425,7 +445,10 @@ fn in_regulation(events: &Events) -> Transition {
         return to(S::Aborted, R::DriverOverride);
     }
     if events.manoeuvre_complete {
-        return to(S::Monitoring, R::ManoeuvreComplete);
+        if events.vehicle_stable {
+            return to(S::Monitoring, R::ManoeuvreComplete);
+        }
+        return to(S::InRegulation, R::Stabilising);
     }
     if !events.perception_ok {
         // The path checks need perception: neither `active_path` nor
@@ -439,6 +462,8 @@ fn in_regulation(events: &Events) -> Transition {
             t.replan = true;
             t
         }
+        // Not handed back yawing or sliding: stabilise first.
+        Check::Failed if !events.vehicle_stable => to(S::InRegulation, R::Stabilising),
         Check::Failed => to(S::Aborted, R::NoFeasibleReplan),
         // Perception works and the manoeuvre runs, yet its path was not
         // checked: nothing vouches for it.

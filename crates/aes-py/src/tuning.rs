@@ -143,6 +143,7 @@ fn all_fields_are_bound(t: &Tuning) {
         extra_offset: _,
         min_speed_mps: _,
         lateral_accel_threshold: _,
+        max_friction_utilisation: _,
         coarse_dt_s: _,
         fine_dt_s: _,
         safety_margin_m: _,
@@ -150,10 +151,13 @@ fn all_fields_are_bound(t: &Tuning) {
         cost_weight_longitudinal_accel: _,
         cost_weight_proximity: _,
         proximity_reference_distance_m: _,
+        post_manoeuvre_horizon_s: _,
         tte_factor: _,
         trigger_margin_s: _,
         warning_time_s: _,
         max_target_range_m: _,
+        handback_lateral_drift_m: _,
+        stabilisation_decel_mps2: _,
         controller_poles_per_s: _,
         brake_split_front: _,
         combined_brake_share: _,
@@ -203,6 +207,8 @@ py_record! {
         min_speed_mps: f64 = s.inner.min_speed_mps => real;
         /// Speed-scheduled lateral-acceleration threshold: (speed_mps, lateral_accel_mps2) pairs, speeds strictly increasing; linear in between, constant outside.
         lateral_accel_threshold: Vec<(f64, f64)> = threshold_pairs(&s.inner) => threshold_table;
+        /// Largest share η of the friction circle the planned manoeuvre may use, in [0.05, 1].
+        max_friction_utilisation: f64 = s.inner.max_friction_utilisation => real;
         /// Step of the coarse time grid of the collision check, s.
         coarse_dt_s: f64 = s.inner.coarse_dt_s => real;
         /// Step of the fine grid handed to the motion controller, s.
@@ -217,6 +223,8 @@ py_record! {
         cost_weight_proximity: f64 = s.inner.cost_weight_proximity => real;
         /// Distance scale of the proximity cost, m.
         proximity_reference_distance_m: f64 = s.inner.proximity_reference_distance_m => real;
+        /// Post-manoeuvre horizon after t9 over which the checks follow the path's end lane, s.
+        post_manoeuvre_horizon_s: f64 = s.inner.post_manoeuvre_horizon_s => real;
         /// TTE = tte_factor · (t8 − t0), dimensionless in (0, 1].
         tte_factor: f64 = s.inner.tte_factor => real;
         /// Trigger window t_margin, s.
@@ -225,6 +233,10 @@ py_record! {
         warning_time_s: f64 = s.inner.warning_time_s => real;
         /// Targets farther than this from the ego are out of range, m.
         max_target_range_m: f64 = s.inner.max_target_range_m => real;
+        /// Lateral drift allowed over the horizon after the hand-back (sets the stability bounds), m.
+        handback_lateral_drift_m: f64 = s.inner.handback_lateral_drift_m => real;
+        /// Deceleration of the stabilisation phase, m/s².
+        stabilisation_decel_mps2: f64 = s.inner.stabilisation_decel_mps2 => real;
         /// The two freely placed closed-loop poles (σ1, σ2), real and < 0, 1/s.
         controller_poles_per_s: (f64, f64) = { let [a, b] = s.inner.controller_poles_per_s; (a, b) } => poles;
         /// Front share i_f of the differential brake force (i_r = 1 − i_f).

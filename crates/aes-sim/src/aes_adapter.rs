@@ -43,7 +43,7 @@ use aes_core::aes::{Aes, AesConfig, EgoState, Faults, StepInput, StepOutput};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M};
 use aes_core::math::{abs, atan2, hypot, sin_cos};
 use aes_core::road::to_road;
-use aes_core::state_machine::AesState;
+use aes_core::state_machine::{AesState, TransitionReason};
 use aes_core::target::{Target, TargetKind, TargetSet};
 use aes_core::target_tracker::{
     Detection, TargetTracker, TrackerConfig, TrackerReport, TrackerState,
@@ -70,8 +70,12 @@ pub const COAST_TIMEOUT_S: f64 = 0.005;
 /// side.
 pub const BOX_MARGIN_SIGMAS: f64 = 2.0;
 
-/// Length of the drivable space handed to the AES on a straight road, m.
-pub const DRIVABLE_LENGTH_M: f64 = 150.0;
+/// Length of the drivable space handed to the AES on a straight road, m:
+/// the longest path and its post-manoeuvre horizon at the highest speed
+/// simulated (28 m/s × (t9 ≈ 6 s + 2 s) ≈ 225 m), rounded up (the simulator
+/// knows the road; the horizon's drivable check stops at the far end of a
+/// shorter space).
+pub const DRIVABLE_LENGTH_M: f64 = 250.0;
 
 /// Numeric code of an AES state for the `aes.state` channel: its position
 /// in `AesState::NAMES` (`AesState::index`): off 0, standby 1,
@@ -382,12 +386,16 @@ pub struct AesStatus {
     pub adapter_dropped: usize,
     /// Time since the manoeuvre started, s (NaN outside one).
     pub manoeuvre_time_s: Option<f64>,
+    /// In the stabilisation phase after the path (the transition reason
+    /// `stabilising`): the AES holds the car along the road until it is
+    /// stable enough to hand back.
+    pub stabilising: bool,
 }
 
 impl AesStatus {
     /// The channel names (without the runner's `status.` prefix), in the
     /// order of [`Self::values`].
-    pub const CHANNELS: [&'static str; 14] = [
+    pub const CHANNELS: [&'static str; 15] = [
         "aes.state",
         "aes.ttc_s",
         "aes.tte_s",
@@ -402,6 +410,7 @@ impl AesStatus {
         "aes.targets_in_range",
         "aes.adapter_dropped",
         "aes.manoeuvre_time_s",
+        "aes.stabilising",
     ];
 
     /// The status of the cycle that gave `out`, with `dropped` objects the
@@ -423,13 +432,14 @@ impl AesStatus {
             targets_in_range: out.targets_in_range,
             adapter_dropped: dropped,
             manoeuvre_time_s: out.manoeuvre_time_s,
+            stabilising: out.reason == TransitionReason::Stabilising,
         }
     }
 
     /// The channel values, in the order of [`Self::CHANNELS`] (flags 0/1,
     /// counts as floats, no manoeuvre time as NaN).
     #[must_use]
-    pub fn values(&self) -> [f64; 14] {
+    pub fn values(&self) -> [f64; 15] {
         let flag = |b: bool| if b { 1.0 } else { 0.0 };
         [
             state_code(self.state),
@@ -446,6 +456,7 @@ impl AesStatus {
             aes_core::math::to_f64(self.targets_in_range),
             aes_core::math::to_f64(self.adapter_dropped),
             self.manoeuvre_time_s.unwrap_or(f64::NAN),
+            flag(self.stabilising),
         ]
     }
 

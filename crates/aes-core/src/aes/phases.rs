@@ -1,13 +1,17 @@
 //! The phases of [`Aes::step`] after conditioning: plan, monitor, decide and
 //! control, each returning its typed part of the events (or of the output).
-//! A later phase (a braking fallback, a stabilisation phase after the
-//! manoeuvre) goes here as one more method with its own part.
+//! The stabilisation phase after the path ([`Aes::stabilisation_phase`],
+//! issue 12) is part of control; a later phase (a braking fallback) goes
+//! here as one more method with its own part.
 
 use super::{
     odometry_from_vehicle, scenario_for, Aes, Health, Manoeuvre, Monitored, Planned, StepInput,
     StepOutput,
 };
 use crate::conditioning::{Conditioned, Conditioning};
+use crate::control::stabilisation::{
+    is_stable, stabilise, RoadMotion, StabilisationInput, StabilisationState,
+};
 use crate::control::{ControlInput, ControlMode, ControllerState, MotionController};
 use crate::geometry::{frame_from_body, Pose2};
 use crate::math::abs;
@@ -16,7 +20,7 @@ use crate::ranking::evaluate_paths;
 use crate::selection::{
     monitor_active, resample_fine_into, select_controllable_path, FinePath, PathValidity,
 };
-use crate::state_machine::{AesState, Check, Events, Transition};
+use crate::state_machine::{AesState, Check, Events, Transition, TransitionReason};
 use crate::step_io::InputIssue;
 use crate::trigger::{
     time_to_collision_s, time_to_evade_with_dead_time_s, trigger_decision, TriggerDecision,
@@ -150,6 +154,7 @@ impl Aes {
         if transition.start_manoeuvre {
             started = self.activate_selected(input, plan_mode);
             self.controller_state = ControllerState::default();
+            self.stabilisation_state = StabilisationState::default();
         } else if transition.replan {
             replanned = self.activate_selected(input, plan_mode);
             if replanned {
@@ -232,6 +237,10 @@ impl Aes {
         if self.sm_state.state != AesState::InRegulation {
             return;
         }
+        if out.reason == TransitionReason::Stabilising {
+            self.stabilisation_phase(input, health, out);
+            return;
+        }
         let Some(m) = self.manoeuvre.as_ref() else {
             return;
         };
@@ -264,6 +273,84 @@ impl Aes {
         out.lateral_error_m = c.errors.lateral_error_m;
         out.heading_error_rad = c.errors.heading_error_rad;
         out.active_mode = c.active_mode;
+    }
+
+    /// The car's motion relative to the road, as measured this cycle.
+    fn road_motion(input: &StepInput) -> RoadMotion {
+        RoadMotion {
+            speed_mps: input.ego.speed_mps,
+            yaw_rate_radps: input.ego.yaw_rate_radps,
+            lateral_velocity_mps: input.ego.lateral_velocity_mps,
+            heading_to_road_rad: input.heading_to_road_rad,
+            road_curvature_per_m: input.drivable.road_curvature_per_m(),
+        }
+    }
+
+    /// The hand-back test of the decide phase
+    /// ([`crate::control::stabilisation::is_stable`]), from the ego's own
+    /// measurements (it needs no perception).
+    pub(super) fn vehicle_stable(&self, input: &StepInput) -> bool {
+        is_stable(&self.config.tuning, &Self::road_motion(input))
+    }
+
+    /// Stabilisation phase ([`crate::control::stabilisation`]): after the
+    /// path is complete (or became infeasible without a replan) and until
+    /// the car is stable enough to hand back, hold its course along the
+    /// road towards the path's end lane, and brake.
+    fn stabilisation_phase(&mut self, input: &StepInput, health: &Health, out: &mut StepOutput) {
+        // The end lane's offset from the ego, in the path's road frame,
+        // after a complete path; after an infeasible one (its end lane is
+        // not known to be free) the course is held where the car is.
+        let complete = |m: &Manoeuvre| !(input.time_s - m.start_time_s < m.path.duration_s());
+        let lane_offset_m = self
+            .manoeuvre
+            .as_ref()
+            .filter(|m| complete(m))
+            .map_or(0.0, |m| {
+                let kappa = m.path.road_curvature_per_m();
+                let end = m.path.sample_at(m.path.duration_s());
+                let ego = frame_from_body(m.odometry_from_path, odometry_from_vehicle(&input.ego));
+                let offset = crate::road::to_road(end.x_m, end.y_m, kappa).d_m
+                    - crate::road::to_road(ego.x_m, ego.y_m, kappa).d_m;
+                if offset.is_finite() {
+                    offset
+                } else {
+                    0.0
+                }
+            });
+        if let Some(m) = self.manoeuvre.as_ref() {
+            let tau = input.time_s - m.start_time_s;
+            out.manoeuvre_time_s = Some(if tau.is_finite() { tau } else { 0.0 });
+        }
+        let steer = health.steer_ok && self.config.mode != ControlMode::Braking;
+        let brake = health.brake_ok && self.config.mode != ControlMode::Steering;
+        let c = stabilise(
+            &self.config.vehicle,
+            &self.config.tuning,
+            &mut self.stabilisation_state,
+            &StabilisationInput {
+                motion: Self::road_motion(input),
+                accel_y_mps2: input.ego.accel_y_mps2,
+                accel_x_mps2: input.ego.accel_x_mps2,
+                lane_offset_m,
+                measured_steering_angle_rad: out.steering_angle_rad,
+                mu: input.mu,
+                dt_s: self.config.cycle_dt_s,
+                // Only the actuation the AES is configured for (braking-only
+                // never steers, steering-only never brakes).
+                steer_ok: steer,
+                brake_ok: brake,
+            },
+        );
+        out.steering_angle_rad = c.steering_angle_rad;
+        out.yaw_moment_nm = c.yaw_moment_nm;
+        out.brake_forces_n = c.brake_forces_n;
+        out.active_mode = match (steer, brake) {
+            (true, true) => Some(ControlMode::Combined),
+            (true, false) => Some(ControlMode::Steering),
+            (false, true) => Some(ControlMode::Braking),
+            (false, false) => None,
+        };
     }
 
     /// Plans, evaluates and selects from the ego's current state, in the
