@@ -4,6 +4,7 @@ the field and the file."""
 
 from __future__ import annotations
 
+import inspect
 import math
 import pickle
 import re
@@ -110,6 +111,13 @@ def test_vehicle_actuator_dynamics_are_optional_and_default_to_the_preset(vehicl
     for name in ACTUATOR_FIELDS:
         del d[name]
     assert aes.Vehicle(**d) == vehicle
+    # The signature (help(), inspect, the generated stub) says which keywords may be omitted.
+    params = inspect.signature(aes.Vehicle).parameters
+    assert [n for n, p in params.items() if p.default is not inspect.Parameter.empty] == ACTUATOR_FIELDS
+    stub = (Path(aes.__file__).parent / "_core.pyi").read_text()
+    new = next(line for line in stub.splitlines() if "def __new__(cls, *, mass_kg" in line)
+    assert all(f"{n}: builtins.float = ..." in new for n in ACTUATOR_FIELDS)
+    assert "mass_kg: builtins.float," in new
     assert vehicle.steering_delay_s == 0.0 and vehicle.steering_time_constant_s == 0.1
     assert vehicle.steering_natural_frequency_radps == 0.0 and vehicle.brake_time_constant_s == 0.05
     assert vehicle.steering_equivalent_lag_s == pytest.approx(0.1)

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 import aes
-from aes.cli import main
+from aes.cli import JSON_DIGITS, main
 from aes.sweeps import Choice, Normal, TruncatedNormal, Uniform, _make_plan, parameter_columns, parse_spec, wilson_interval
 
 pd = pytest.importorskip("pandas")
@@ -329,7 +329,8 @@ def test_cli_sweep_writes_runs_plots_and_reruns_the_worst(short, tmp_path, capsy
     assert main([*command[1:], "--json", "--no-plot"]) == 0
     rerun = json.loads(capsys.readouterr().out)
     assert rerun["collision"] == bool(row["aes.collision"])
-    assert rerun["min_distance_m"] == row["aes.min_distance_m"]
+    # Bit for bit, to the JSON document's precision (cli.JSON_DIGITS significant digits).
+    assert rerun["min_distance_m"] == float(f"{row['aes.min_distance_m']:.{JSON_DIGITS}g}")
     # CSV, the same rows; the text summary fits a screen.
     csv = tmp_path / "runs.csv"
     assert main([*argv[:8], "--samples", "2", "--seed", "3", "--out", str(csv), "--no-progress"]) == 0

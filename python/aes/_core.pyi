@@ -1413,7 +1413,7 @@ class Tuning:
 @typing.final
 class Vehicle:
     r"""
-    Vehicle(*, mass_kg, yaw_inertia_kgm2, cog_to_front_axle_m, cog_to_rear_axle_m, cog_height_m, track_width_m, cornering_stiffness_front_n_per_rad, cornering_stiffness_rear_n_per_rad, max_road_wheel_angle_rad, max_road_wheel_rate_radps, steering_ratio, length_m, width_m, front_overhang_m, max_brake_force_per_wheel_n, wheel_radius_m, steering_delay_s, steering_time_constant_s, steering_natural_frequency_radps, steering_damping_ratio, brake_time_constant_s, )
+    Vehicle(*, mass_kg, yaw_inertia_kgm2, cog_to_front_axle_m, cog_to_rear_axle_m, cog_height_m, track_width_m, cornering_stiffness_front_n_per_rad, cornering_stiffness_rear_n_per_rad, max_road_wheel_angle_rad, max_road_wheel_rate_radps, steering_ratio, length_m, width_m, front_overhang_m, max_brake_force_per_wheel_n, wheel_radius_m, steering_delay_s=..., steering_time_constant_s=..., steering_natural_frequency_radps=..., steering_damping_ratio=..., brake_time_constant_s=..., )
     --
     
     Physical parameters of the ego vehicle (SI units, ISO 8855 axes).
@@ -1444,11 +1444,11 @@ class Vehicle:
     - ``front_overhang_m``: Front overhang: front axle to front bumper, m.
     - ``max_brake_force_per_wheel_n``: Largest brake force one wheel's actuator can apply, N.
     - ``wheel_radius_m``: Tyre rolling radius, m.
-    - ``steering_delay_s``: Steering setpoint transport delay T_d, s.
-    - ``steering_time_constant_s``: Time constant of the first-order steering servo, s.
-    - ``steering_natural_frequency_radps``: Natural frequency ω_n of the second-order steering servo, rad/s (0: first order).
-    - ``steering_damping_ratio``: Damping ratio ζ of the second-order steering servo.
-    - ``brake_time_constant_s``: Time constant of the brake actuator lag, s.
+    - ``steering_delay_s``: Steering setpoint transport delay T_d, s. Optional (default: the value of Vehicle.passenger_car()).
+    - ``steering_time_constant_s``: Time constant of the first-order steering servo, s. Optional (default: the value of Vehicle.passenger_car()).
+    - ``steering_natural_frequency_radps``: Natural frequency ω_n of the second-order steering servo, rad/s (0: first order). Optional (default: the value of Vehicle.passenger_car()).
+    - ``steering_damping_ratio``: Damping ratio ζ of the second-order steering servo. Optional (default: the value of Vehicle.passenger_car()).
+    - ``brake_time_constant_s``: Time constant of the brake actuator lag, s. Optional (default: the value of Vehicle.passenger_car()).
     """
     @property
     def mass_kg(self) -> builtins.float:
@@ -1625,7 +1625,7 @@ class Vehicle:
         Pickle support: `Vehicle.__new__(**self.to_dict())` rebuilds (and
         re-validates) the value.
         """
-    def __new__(cls, *, mass_kg: builtins.float, yaw_inertia_kgm2: builtins.float, cog_to_front_axle_m: builtins.float, cog_to_rear_axle_m: builtins.float, cog_height_m: builtins.float, track_width_m: builtins.float, cornering_stiffness_front_n_per_rad: builtins.float, cornering_stiffness_rear_n_per_rad: builtins.float, max_road_wheel_angle_rad: builtins.float, max_road_wheel_rate_radps: builtins.float, steering_ratio: builtins.float, length_m: builtins.float, width_m: builtins.float, front_overhang_m: builtins.float, max_brake_force_per_wheel_n: builtins.float, wheel_radius_m: builtins.float, steering_delay_s: builtins.float, steering_time_constant_s: builtins.float, steering_natural_frequency_radps: builtins.float, steering_damping_ratio: builtins.float, brake_time_constant_s: builtins.float) -> Vehicle: ...
+    def __new__(cls, *, mass_kg: builtins.float, yaw_inertia_kgm2: builtins.float, cog_to_front_axle_m: builtins.float, cog_to_rear_axle_m: builtins.float, cog_height_m: builtins.float, track_width_m: builtins.float, cornering_stiffness_front_n_per_rad: builtins.float, cornering_stiffness_rear_n_per_rad: builtins.float, max_road_wheel_angle_rad: builtins.float, max_road_wheel_rate_radps: builtins.float, steering_ratio: builtins.float, length_m: builtins.float, width_m: builtins.float, front_overhang_m: builtins.float, max_brake_force_per_wheel_n: builtins.float, wheel_radius_m: builtins.float, steering_delay_s: builtins.float = ..., steering_time_constant_s: builtins.float = ..., steering_natural_frequency_radps: builtins.float = ..., steering_damping_ratio: builtins.float = ..., brake_time_constant_s: builtins.float = ...) -> Vehicle: ...
     def replace(self, *, mass_kg: builtins.float = ..., yaw_inertia_kgm2: builtins.float = ..., cog_to_front_axle_m: builtins.float = ..., cog_to_rear_axle_m: builtins.float = ..., cog_height_m: builtins.float = ..., track_width_m: builtins.float = ..., cornering_stiffness_front_n_per_rad: builtins.float = ..., cornering_stiffness_rear_n_per_rad: builtins.float = ..., max_road_wheel_angle_rad: builtins.float = ..., max_road_wheel_rate_radps: builtins.float = ..., steering_ratio: builtins.float = ..., length_m: builtins.float = ..., width_m: builtins.float = ..., front_overhang_m: builtins.float = ..., max_brake_force_per_wheel_n: builtins.float = ..., wheel_radius_m: builtins.float = ..., steering_delay_s: builtins.float = ..., steering_time_constant_s: builtins.float = ..., steering_natural_frequency_radps: builtins.float = ..., steering_damping_ratio: builtins.float = ..., brake_time_constant_s: builtins.float = ...) -> Vehicle:
         r"""
         A validated copy with the given fields changed.

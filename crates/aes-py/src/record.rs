@@ -85,6 +85,9 @@ fn hashable<'py>(value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
 ///     fields(s, py) {
 ///         /// Total mass m, kg.
 ///         mass_kg: f64 = s.inner.mass_kg => real;
+///         /// Steering setpoint delay, s (a keyword that may be omitted).
+///         #[optional = "the preset's value"]
+///         steering_delay_s: f64 = s.inner.steering_delay_s => real;
 ///     }
 ///     hidden(s, py) { }
 ///     derived(s, py) {
@@ -105,6 +108,7 @@ macro_rules! py_record {
             $(
                 $(#[doc = $doc:literal])*
                 $(#[stub = $stub:literal])?
+                $(#[optional = $optional:literal])?
                 $name:ident : $fty:ty = $get:expr $(=> $set:path)?;
             )*
         }
@@ -127,7 +131,7 @@ macro_rules! py_record {
         $crate::record::py_record!(@struct
             [$($kwmode $(= $kwdefault)?)?] $pyname $s $py
             { $(#[$cattr])* pub struct $ty { $(pub $sfield : $sty),* } }
-            $( [$name $fty [$get] [$($set)?] [$($doc)*]] )*
+            $( [$name $fty [$get] [$($set)?] [$($doc)*] [$($optional)?]] )*
         );
 
         $crate::record::py_record!(@replace_stub [$($replace)?] $ty
@@ -173,6 +177,13 @@ macro_rules! py_record {
                 )?)*
                 Ok(false)
             }
+
+            /// The settable fields a keyword constructor may omit
+            /// (`#[optional = "…"]`), in declaration order.
+            #[allow(dead_code)]
+            const OPTIONAL_KEYWORDS: &'static [&'static str] = &[$($(
+                $crate::record::py_record!(@optional_name $name $optional),
+            )?)*];
 
             /// The settable field names, in declaration order.
             #[allow(dead_code)]
@@ -232,6 +243,7 @@ macro_rules! py_record {
 
     (@inner $first:ty $(, $rest:ty)*) => { $first };
     (@name $name:ident $set:path) => { stringify!($name) };
+    (@optional_name $name:ident $optional:literal) => { stringify!($name) };
 
     // The struct: without keyword constructor, as written; with one, its
     // docstring starts with the signature (`help()` and `inspect.signature`
@@ -243,40 +255,46 @@ macro_rules! py_record {
     };
     (@struct [$kwmode:ident $(= $kwdefault:expr)?] $pyname:literal $s:ident $py:ident
         { $(#[$cattr:meta])* pub struct $ty:ident { $($body:tt)* } }
-        $( [$name:ident $fty:ty [$get:expr] [$($set:path)?] [$($doc:literal)*]] )*
+        $( [$name:ident $fty:ty [$get:expr] [$($set:path)?] [$($doc:literal)*] [$($optional:literal)?]] )*
     ) => {
         #[pyo3_stub_gen::derive::gen_stub_pyclass]
         #[doc = concat!(
             $pyname, "(*, ",
-            $($crate::record::py_record!(@sig $kwmode $name $($set)?),)*
+            $($crate::record::py_record!(@sig $kwmode $name [$($optional)?] $($set)?),)*
             ")\n--\n"
         )]
         $(#[$cattr])*
         #[doc = ""]
         #[doc = $crate::record::py_record!(@kwhead $kwmode)]
-        $(#[doc = $crate::record::py_record!(@kwline $name [$($doc)*] $($set)?)])*
+        $(#[doc = $crate::record::py_record!(@kwline $name [$($doc)*] [$($optional)?] $($set)?)])*
         pub struct $ty { $($body)* }
 
         $crate::record::py_record!(@stubs $ty $kwmode [$($kwdefault)?] $s $py
-            $( [$name $fty [$get] $($set)?] )*);
+            $( [$name $fty [$get] [$($optional)?] $($set)?] )*);
     };
-    (@sig $kwmode:ident $name:ident) => { "" };
-    (@sig required $name:ident $set:path) => { concat!(stringify!($name), ", ") };
-    (@sig defaults $name:ident $set:path) => { concat!(stringify!($name), "=..., ") };
+    (@sig $kwmode:ident $name:ident [$($optional:literal)?]) => { "" };
+    (@sig $kwmode:ident $name:ident [$optional:literal] $set:path) => {
+        concat!(stringify!($name), "=..., ")
+    };
+    (@sig required $name:ident [] $set:path) => { concat!(stringify!($name), ", ") };
+    (@sig defaults $name:ident [] $set:path) => { concat!(stringify!($name), "=..., ") };
     (@kwhead required) => { "Every field is a required keyword argument:" };
     (@kwhead defaults) => {
         "Every field is an optional keyword argument (default: the standard value):"
     };
-    (@kwline $name:ident [$($doc:literal)*]) => { "" };
-    (@kwline $name:ident [$($doc:literal)*] $set:path) => {
+    (@kwline $name:ident [$($doc:literal)*] [$($optional:literal)?]) => { "" };
+    (@kwline $name:ident [$($doc:literal)*] [] $set:path) => {
         concat!("- ``", stringify!($name), "``:", $($doc),*)
+    };
+    (@kwline $name:ident [$($doc:literal)*] [$optional:literal] $set:path) => {
+        concat!("- ``", stringify!($name), "``:", $($doc,)* " Optional (default: ", $optional, ").")
     };
 
     // Stubs of `__new__(**fields)` and `replace(**changes)` with one keyword
     // per settable field (the runtime takes `**kwargs` to name the argument
     // in every error message itself).
     (@stubs $ty:ident $kwmode:ident $kwdefault:tt $s:ident $py:ident
-        $( [$name:ident $fty:ty [$get:expr] $($set:path)?] )*) => {
+        $( [$name:ident $fty:ty [$get:expr] $optional:tt $($set:path)?] )*) => {
         pyo3_stub_gen::inventory::submit! {
             pyo3_stub_gen::type_info::PyMethodsInfo {
                 struct_id: std::any::TypeId::of::<$ty>,
@@ -292,7 +310,7 @@ macro_rules! py_record {
                                 kind: pyo3_stub_gen::type_info::ParameterKind::KeywordOnly,
                                 type_info: <$fty as pyo3_stub_gen::PyStubType>::type_input,
                                 default: $crate::record::py_record!(
-                                    @default $kwmode $kwdefault $s $py [$fty] [$get]
+                                    @default $kwmode $kwdefault $optional $s $py [$fty] [$get]
                                 ),
                             },
                         )?)*],
@@ -378,10 +396,13 @@ macro_rules! py_record {
         }
         type_info
     }};
-    (@default required [] $s:ident $py:ident [$fty:ty] [$get:expr]) => {
+    (@default $kwmode:ident $kwdefault:tt [$optional:literal] $s:ident $py:ident [$fty:ty] [$get:expr]) => {
+        $crate::record::py_record!(@ellipsis)
+    };
+    (@default required [] [] $s:ident $py:ident [$fty:ty] [$get:expr]) => {
         pyo3_stub_gen::type_info::ParameterDefault::None
     };
-    (@default defaults [$kwdefault:expr] $s:ident $py:ident [$fty:ty] [$get:expr]) => {
+    (@default defaults [$kwdefault:expr] [] $s:ident $py:ident [$fty:ty] [$get:expr]) => {
         pyo3_stub_gen::type_info::ParameterDefault::Expr {
             value: {
                 fn value() -> String {

@@ -96,14 +96,19 @@ py_record! {
         /// Tyre rolling radius, m.
         wheel_radius_m: f64 = s.inner.wheel_radius_m => real;
         /// Steering setpoint transport delay T_d, s.
+        #[optional = "the value of Vehicle.passenger_car()"]
         steering_delay_s: f64 = s.inner.steering_delay_s => real;
         /// Time constant of the first-order steering servo, s.
+        #[optional = "the value of Vehicle.passenger_car()"]
         steering_time_constant_s: f64 = s.inner.steering_time_constant_s => real;
         /// Natural frequency ω_n of the second-order steering servo, rad/s (0: first order).
+        #[optional = "the value of Vehicle.passenger_car()"]
         steering_natural_frequency_radps: f64 = s.inner.steering_natural_frequency_radps => real;
         /// Damping ratio ζ of the second-order steering servo.
+        #[optional = "the value of Vehicle.passenger_car()"]
         steering_damping_ratio: f64 = s.inner.steering_damping_ratio => real;
         /// Time constant of the brake actuator lag, s.
+        #[optional = "the value of Vehicle.passenger_car()"]
         brake_time_constant_s: f64 = s.inner.brake_time_constant_s => real;
     }
     derived {
@@ -230,7 +235,7 @@ impl PyVehicle {
             if let Some((field, _)) = Self::KEYWORDS
                 .iter()
                 .zip(given)
-                .find(|(f, g)| !g && !OPTIONAL.contains(f))
+                .find(|(f, g)| !g && !Self::OPTIONAL_KEYWORDS.contains(f))
             {
                 return Err(missing_keyword("Vehicle", field));
             }
@@ -239,16 +244,6 @@ impl PyVehicle {
         Ok(Self { inner: vehicle })
     }
 }
-
-/// Fields that `Vehicle(...)` may omit (the actuator dynamics): they take
-/// the preset's values.
-const OPTIONAL: [&str; 5] = [
-    "steering_delay_s",
-    "steering_time_constant_s",
-    "steering_natural_frequency_radps",
-    "steering_damping_ratio",
-    "brake_time_constant_s",
-];
 
 /// The `vehicle` argument: an `aes.Vehicle` (already validated).
 ///

@@ -189,6 +189,14 @@ impl AesController {
         &self.tracker_report
     }
 
+    /// The targets handed to the AES in the last cycle (vehicle frame):
+    /// the tracked targets, their boxes grown by the track's position
+    /// uncertainty, and the sensed obstacles.
+    #[must_use]
+    pub fn targets(&self) -> &TargetSet {
+        &self.targets
+    }
+
     /// The tracker's state (its tracks).
     #[must_use]
     pub fn tracks(&self) -> &TrackerState {

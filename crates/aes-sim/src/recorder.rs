@@ -5,10 +5,10 @@
 //!   ([`PlanSnapshot`]: the trigger, every replan, the abort), so that the
 //!   candidate paths can be drawn without planning again;
 //! - the monitor TTC, logged as `monitor.ttc_s` at *every* cycle: the time
-//!   to collision of the ego's current motion against the sensed targets
-//!   and obstacles, computed with the core's own
-//!   `trigger::time_to_collision_s` on the targets the adapter hands to the
-//!   AES ([`crate::aes_adapter::core_target`]), moved into the road-aligned
+//!   to collision of the ego's current motion against the targets the
+//!   adapter hands to the AES in that cycle (the tracked targets and the
+//!   sensed obstacles, [`AesController::targets`]), computed with the core's
+//!   own `trigger::time_to_collision_s`, moved into the road-aligned
 //!   frame at the ego as `Aes::step` moves them. The AES itself reports
 //!   `aes.ttc_s` only while it plans (∞ in regulation); outside regulation
 //!   the two are the same computation (checked by the Python suite);
@@ -25,7 +25,7 @@ use aes_core::target::{Target, TargetSet};
 use aes_core::trigger::{time_to_collision_s, TtcInput};
 use aes_core::{Tuning, Vehicle};
 
-use crate::aes_adapter::{core_target, AesController};
+use crate::aes_adapter::AesController;
 use crate::error::SimError;
 use crate::interface::{ActuatorRequest, Controller, ControllerInput};
 use crate::scenario::Scenario;
@@ -87,17 +87,13 @@ struct Monitor {
 
 impl Monitor {
     /// (TTC, s; objects in range that did not fit).
-    fn ttc_s(&mut self, input: &ControllerInput) -> (f64, usize) {
+    fn ttc_s(&mut self, input: &ControllerInput, handed: &TargetSet) -> (f64, usize) {
         self.targets.clear();
         let mut dropped: usize = 0;
         let range = self.tuning.max_target_range_m;
         let psi = input.road.heading_relative_rad;
-        let sensed = input.targets.iter().map(core_target);
-        let obstacles = input
-            .obstacles
-            .iter()
-            .map(|o| Target::stationary(o.x_m, o.y_m, o.heading_rad, o.length_m, o.width_m));
-        for mut target in sensed.chain(obstacles) {
+        for tracked in handed.iter() {
+            let mut target: Target = *tracked.target();
             let (x_m, y_m) = input.vehicle_to_road_frame(target.x_m, target.y_m);
             // NaN positions are out of range, as in `Aes::step`.
             if !(hypot(x_m, y_m) <= range) {
@@ -212,7 +208,7 @@ impl Controller for AesRecorder {
             }
             self.last_state = Some(out.state);
         }
-        let (ttc, dropped) = self.monitor.ttc_s(input);
+        let (ttc, dropped) = self.monitor.ttc_s(input, self.aes.targets());
         request.status.push(("monitor.ttc_s".into(), ttc));
         request
             .status
