@@ -94,8 +94,9 @@ def test_help_shows_every_keyword_with_its_doc(cls):
     sig = inspect.signature(cls)
     assert [p.name for p in sig.parameters.values()] == fields
     assert all(p.kind is p.KEYWORD_ONLY for p in sig.parameters.values())
-    required = cls is aes.Vehicle
-    assert all((p.default is p.empty) == required for p in sig.parameters.values())
+    # Vehicle: every keyword required but the actuator dynamics (the last five, added later).
+    optional = fields[-5:] if cls is aes.Vehicle else fields
+    assert [p.name for p in sig.parameters.values() if p.default is not p.empty] == optional
     doc = cls.__doc__ or ""
     assert "**fields" not in doc
     for field in fields:
