@@ -32,8 +32,12 @@
 
 use heapless::Vec;
 
+use crate::braking::{assess_braking, BrakingAssessment, BrakingInput};
 use crate::capability::Scenario;
-use crate::control::{ControlInput, ControlMode, ControllerState, MotionController, Pose2};
+use crate::control::allocation::allocate_deceleration_and_yaw_moment;
+use crate::control::{
+    wheel_force_limits_n, ControlInput, ControlMode, ControllerState, MotionController, Pose2,
+};
 use crate::drivable::DrivableSpace;
 use crate::error::{check_range, AesError};
 use crate::limits::{MAX_FINE_SAMPLES, MAX_PATHS, MAX_PREDICTED_POINTS};
@@ -41,7 +45,12 @@ use crate::math::{abs, clamp, hypot, sin_cos, wrap_angle};
 use crate::path::Path;
 use crate::planner::{plan_paths, PathSet, PlanInput};
 use crate::ranking::{evaluate_paths, PathEvaluation};
-use crate::selection::{monitor_active, resample_fine_into, select_path, FinePath, PathValidity};
+use crate::policy::{
+    decide_longitudinal, gate_trigger, BrakingLatch, Intervention, LongitudinalInput,
+};
+use crate::selection::{
+    monitor_active_tracked, resample_fine_into, select_path, FinePath, PathValidity,
+};
 use crate::state_machine::{
     AesState, Events, StateMachine, StateMachineConfig, StateMachineState, Transition,
     TransitionReason,
@@ -115,6 +124,10 @@ pub struct StepInput<'a> {
     pub faults: Faults,
     /// Estimated tyre–road friction coefficient (both axles).
     pub mu: f64,
+    /// The driver overrides the brakes (accelerator or kick-down beyond the
+    /// override threshold): the AES does not brake
+    /// ([`crate::policy`]). `driver_override` is the steering override.
+    pub driver_brake_override: bool,
 }
 
 impl<'a> StepInput<'a> {
@@ -140,6 +153,7 @@ impl<'a> StepInput<'a> {
             reset: false,
             faults: Faults::default(),
             mu: 1.0,
+            driver_brake_override: false,
         }
     }
 }
@@ -231,6 +245,15 @@ pub struct StepOutput {
     pub active_mode: Option<ControlMode>,
     /// Whether this cycle's time fits the cycle sequence.
     pub time_issue: TimeIssue,
+    /// Longitudinal deceleration request, m/s² (≥ 0): the braking branch
+    /// (last-moment or mitigation braking, [`crate::policy`]) or the active
+    /// path's pre-braking; [`StepOutput::brake_forces_n`] carry it.
+    pub deceleration_request_mps2: f64,
+    /// The branch of the emergency policy that acted this cycle.
+    pub intervention: Intervention,
+    /// Whether braking alone (from now) avoids every predicted collision
+    /// (true when there is nothing to avoid or no fresh world this cycle).
+    pub braking_avoids: bool,
 }
 
 /// A manoeuvre being driven.
@@ -295,6 +318,27 @@ pub struct Aes {
     replans: u32,
     /// Latest accepted cycle time, s (None before the first cycle).
     last_time_s: Option<f64>,
+    /// The braking branch's memory.
+    braking_latch: BrakingLatch,
+    /// Deviation of the ego from the active path at the last control cycle
+    /// (|y_e| + front reach · |ψ_e|), m.
+    tracking_deviation_m: f64,
+}
+
+/// Deceleration of `path` over [τ, τ + dt], m/s² (≥ 0): its pre-braking
+/// phase (scenarios 1–3), 0 where the speed is constant.
+fn path_deceleration_mps2(path: &Path, tau_s: f64, dt_s: f64) -> f64 {
+    if !(dt_s > 0.0) || !tau_s.is_finite() {
+        return 0.0;
+    }
+    let v0 = path.sample_at(tau_s).speed_mps;
+    let v1 = path.sample_at(tau_s + dt_s).speed_mps;
+    let a = (v0 - v1) / dt_s;
+    if a.is_finite() && a > 0.0 {
+        a
+    } else {
+        0.0
+    }
 }
 
 /// The actuation a manoeuvre can use with the working actuators: the
@@ -540,6 +584,8 @@ impl Aes {
             fine_path: FinePath::default(),
             replans: 0,
             last_time_s: None,
+            braking_latch: BrakingLatch::default(),
+            tracking_deviation_m: 0.0,
         })
     }
 
@@ -600,6 +646,8 @@ impl Aes {
         self.fine_path = FinePath::default();
         self.replans = 0;
         self.last_time_s = None;
+        self.braking_latch = BrakingLatch::default();
+        self.tracking_deviation_m = 0.0;
     }
 
     /// Classifies `time_s` against the latest accepted time and updates it
@@ -708,6 +756,54 @@ impl Aes {
         )
     }
 
+    /// The braking facts of this cycle against `targets_scratch` (road frame
+    /// at now): the threat (TTC finite), the threat at the floor speed
+    /// max(v, `min_speed_mps`) that holds the braking latch, and the braking
+    /// assessment ([`crate::braking`]).
+    fn braking_facts(&self, input: &StepInput, ttc_s: f64, brake_ok: bool) -> (bool, bool, BrakingAssessment) {
+        let threat = ttc_s.is_finite();
+        let floor_mps = self.config.tuning.min_speed_mps;
+        let threat_at_floor = if input.ego.speed_mps >= floor_mps {
+            threat
+        } else {
+            time_to_collision_s(
+                &self.config.vehicle,
+                &self.config.tuning,
+                floor_mps,
+                input.ego.yaw_rate_radps,
+                input.heading_to_road_rad,
+                input.drivable.road_curvature_per_m(),
+                0.0,
+                &self.targets_scratch,
+            )
+            .is_finite()
+        };
+        let assessment = if threat || threat_at_floor {
+            assess_braking(
+                &self.config.vehicle,
+                &self.config.tuning,
+                &BrakingInput {
+                    speed_mps: input.ego.speed_mps,
+                    yaw_rate_radps: input.ego.yaw_rate_radps,
+                    heading_rad: input.heading_to_road_rad,
+                    road_curvature_per_m: input.drivable.road_curvature_per_m(),
+                    accel_x_mps2: input.ego.accel_x_mps2,
+                    mu: input.mu,
+                    brake_ok,
+                    cycle_dt_s: self.config.cycle_dt_s,
+                    targets: &self.targets_scratch,
+                },
+            )
+        } else {
+            BrakingAssessment::clear(crate::braking::braking_capability_mps2(
+                &self.config.vehicle,
+                input.mu,
+                brake_ok,
+            ))
+        };
+        (threat, threat_at_floor, assessment)
+    }
+
     /// Makes the selected path of this cycle the active one, with its frame
     /// at the ego's current pose turned to the road.
     fn activate_selected(&mut self, input: &StepInput, mode: ControlMode) -> bool {
@@ -782,7 +878,13 @@ impl Aes {
             active_path_invalid: false,
             active_mode: None,
             time_issue,
+            deceleration_request_mps2: 0.0,
+            intervention: Intervention::None,
+            braking_avoids: true,
         };
+        let policy = self.config.tuning.intervention_policy;
+        // Braking facts of this cycle (None: no fresh world).
+        let mut facts: Option<(bool, bool, BrakingAssessment)> = None;
 
         let mut events = Events::nominal();
         events.enable = input.enable;
@@ -828,8 +930,17 @@ impl Aes {
                     .and_then(|i| self.path_set.paths().get(i))
                     .map_or(f64::INFINITY, |p| time_to_evade_s(p, &self.config.tuning));
                 out.ttc_s = self.ttc_now(input);
-                events.trigger = trigger_decision(out.ttc_s, out.tte_s, &self.config.tuning);
-                out.trigger = events.trigger;
+            } else if !regulating {
+                out.ttc_s = self.ttc_now(input);
+            }
+            if !regulating {
+                let f = self.braking_facts(input, out.ttc_s, brake_ok);
+                if planned {
+                    let trigger = trigger_decision(out.ttc_s, out.tte_s, &self.config.tuning);
+                    events.trigger = gate_trigger(policy, &f.2, trigger);
+                    out.trigger = events.trigger;
+                }
+                facts = Some(f);
             }
         }
 
@@ -846,13 +957,14 @@ impl Aes {
                         &mut self.targets_scratch,
                     );
                     out.dropped_targets = dropped;
-                    let validity = monitor_active(
+                    let validity = monitor_active_tracked(
                         &m.path,
                         tau,
                         &self.config.vehicle,
                         &self.config.tuning,
                         &self.targets_scratch,
                         &m.drivable,
+                        self.tracking_deviation_m,
                     );
                     // A Combined path needs both actuators: after losing one,
                     // replan with the capability of the remaining one.
@@ -877,6 +989,7 @@ impl Aes {
                     &mut self.targets_scratch,
                 );
                 out.ttc_s = self.ttc_now(input);
+                facts = Some(self.braking_facts(input, out.ttc_s, brake_ok));
             }
             if !events.active_path_valid {
                 // Replan from the current state in the road frame at now.
@@ -885,9 +998,11 @@ impl Aes {
             }
         }
 
+        let was_regulating = self.sm_state.state == AesState::InRegulation;
         let transition: Transition = self.state_machine.step(&mut self.sm_state, &events);
         out.state = transition.state;
         out.reason = transition.reason;
+        let evasion_aborted = was_regulating && transition.state == AesState::Aborted;
 
         if transition.stop_manoeuvre || transition.state != AesState::InRegulation {
             self.manoeuvre = None;
@@ -896,6 +1011,7 @@ impl Aes {
         if transition.start_manoeuvre {
             out.started = self.activate_selected(input, plan_mode);
             self.controller_state = ControllerState::default();
+            self.tracking_deviation_m = 0.0;
         } else if transition.replan {
             out.replanned = self.activate_selected(input, plan_mode);
             if out.replanned {
@@ -908,6 +1024,46 @@ impl Aes {
             out.selected_index = self.selected;
             out.paths_planned = self.path_set.len();
             out.paths_feasible = self.evaluations.iter().filter(|e| e.feasible).count();
+        }
+
+        // The braking branch (crate::policy).
+        let evading = self.sm_state.state == AesState::InRegulation && self.manoeuvre.is_some();
+        let assessment = facts.map_or(BrakingAssessment::clear(0.0), |f| f.2);
+        out.braking_avoids = assessment.braking_avoids();
+        let longitudinal = decide_longitudinal(
+            &mut self.braking_latch,
+            &LongitudinalInput {
+                policy,
+                enabled: input.enable && !self.sm_state.fatal_latched,
+                fresh: facts.is_some(),
+                threat: facts.is_some_and(|f| f.0),
+                threat_at_floor_speed: facts.is_some_and(|f| f.1),
+                assessment,
+                evading,
+                evasion_aborted,
+                driver_brake_override: input.driver_brake_override,
+            },
+        );
+        let brake_limits = wheel_force_limits_n(
+            &self.config.vehicle,
+            input.mu,
+            input.ego.accel_x_mps2,
+            input.ego.accel_y_mps2,
+            brake_ok,
+        );
+        if longitudinal.braking {
+            out.deceleration_request_mps2 = longitudinal.deceleration_mps2;
+            out.brake_forces_n = allocate_deceleration_and_yaw_moment(
+                &self.config.vehicle,
+                &self.config.tuning,
+                longitudinal.deceleration_mps2,
+                0.0,
+                brake_limits,
+            )
+            .forces_n;
+            out.intervention = Intervention::Braking;
+        } else if longitudinal.warn_to_brake || out.state == AesState::Warning {
+            out.intervention = Intervention::Warning;
         }
 
         // Motion control. When the AES does not steer, the output is the
@@ -956,6 +1112,30 @@ impl Aes {
                 out.lateral_error_m = c.errors.lateral_error_m;
                 out.heading_error_rad = c.errors.heading_error_rad;
                 out.active_mode = c.active_mode;
+                self.tracking_deviation_m = abs(c.errors.lateral_error_m)
+                    + self.config.vehicle.cog_to_front_bumper_m()
+                        * abs(c.errors.heading_error_rad);
+                // The path's pre-braking (scenarios 1–3), with the yaw
+                // moment kept (allocation docs).
+                let decel = if brake_ok {
+                    path_deceleration_mps2(&m.path, tau, self.config.cycle_dt_s)
+                } else {
+                    0.0
+                };
+                out.intervention = Intervention::Evading;
+                if decel > 0.0 && !input.driver_brake_override {
+                    let alloc = allocate_deceleration_and_yaw_moment(
+                        &self.config.vehicle,
+                        &self.config.tuning,
+                        decel,
+                        c.commanded_yaw_moment_nm,
+                        brake_limits,
+                    );
+                    out.brake_forces_n = alloc.forces_n;
+                    out.yaw_moment_nm = alloc.achieved_yaw_moment_nm;
+                    out.deceleration_request_mps2 = decel;
+                    out.intervention = Intervention::EvadingWithBraking;
+                }
             }
         }
         out

@@ -458,6 +458,48 @@ impl DrivableSpace {
         None
     }
 
+    /// The monitoring form of [`DrivableSpace::check_path`] at path time
+    /// `now_s`: the intervals of the accepting check's grid (from 0) that
+    /// end after `now_s`, with the same bits, so that for the same space
+    /// the verdict on the rest of the path is the accepted one
+    /// ([`crate::collision::path_check::check_path_monitored`]).
+    #[must_use]
+    pub fn check_path_monitored(
+        &self,
+        path: &Path,
+        vehicle: &Vehicle,
+        tuning: &Tuning,
+        now_s: f64,
+    ) -> Option<f64> {
+        let end = path.duration_s();
+        let now = clamp(now_s, 0.0, end);
+        let grid = TimeGrid::new(0.0, end, tuning.coarse_dt_s);
+        let radius = body_radius_m(vehicle);
+        let mut previous: Option<(PathSample, Obb)> = None;
+        for t in grid.times() {
+            let sample = path.sample_at(t);
+            let body = ego_body_at(&sample, vehicle, 0.0);
+            let inside = match &previous {
+                None => grid.len() != 1 || self.contains_obb(&body),
+                Some((sample_prev, body_prev)) => {
+                    !(t > now)
+                        || self.interval_inside(
+                            path,
+                            vehicle,
+                            radius,
+                            (sample_prev, body_prev),
+                            (&sample, &body),
+                        )
+                }
+            };
+            if !inside {
+                return Some(previous.map_or(t, |(p, _)| p.time_s));
+            }
+            previous = Some((sample, body));
+        }
+        None
+    }
+
     /// One interval of [`DrivableSpace::check_path_from`]: whether the
     /// swept bare body between the samples `a` and `b` (each with its bare
     /// body box) stays inside.

@@ -28,6 +28,7 @@
 #![forbid(unsafe_code)]
 
 pub mod aes;
+pub mod braking;
 pub mod capability;
 pub mod collision;
 pub mod control;
@@ -38,6 +39,7 @@ pub mod limits;
 pub mod math;
 pub mod path;
 pub mod planner;
+pub mod policy;
 pub mod ranking;
 pub mod road;
 pub mod selection;

@@ -4,7 +4,7 @@
 
 use heapless::Vec;
 
-use crate::collision::path_check::check_path;
+use crate::collision::path_check::check_path_monitored;
 use crate::drivable::DrivableSpace;
 use crate::error::AesError;
 use crate::limits::MAX_FINE_SAMPLES;
@@ -155,8 +155,76 @@ pub fn monitor_active(
     targets: &TargetSet,
     drivable: &DrivableSpace,
 ) -> PathValidity {
-    let exit = drivable.check_path_from(path, vehicle, tuning, start_time_s);
-    let collision = check_path(path, vehicle, tuning, targets, start_time_s);
+    monitor_active_tracked(
+        path,
+        start_time_s,
+        vehicle,
+        tuning,
+        targets,
+        drivable,
+        0.0,
+    )
+}
+
+/// The share of `tuning.safety_margin_m` below which the monitoring margin
+/// never falls ([`monitoring_margin_m`]).
+pub const MONITORING_MARGIN_FLOOR_SHARE: f64 = 0.5;
+
+/// Margin of the monitoring collision check for a tracking deviation
+/// `deviation_m` (≥ 0) of the ego from the path, m:
+/// m_mon = max(s·m_s, deviation), m_s = `tuning.safety_margin_m`, s =
+/// [`MONITORING_MARGIN_FLOOR_SHARE`].
+///
+/// The safety margin of the check that accepted the path is the bound the
+/// tracking error may use: while the deviation stays within m_s the
+/// monitoring is no stricter than that check, so an unchanged world never
+/// invalidates the path (the floor s·m_s < m_s leaves the rounding of the
+/// frame changes and the sensor's sampling room, and a world that changed
+/// by less than (1 − s)·m_s is not yet a reason to abort). Beyond m_s the
+/// ego no longer drives the path it was verified on: the monitoring checks
+/// the body around where it actually is (the path's body inflated by the
+/// deviation), and a hit there is a real change of the ego's tracking.
+#[must_use]
+pub fn monitoring_margin_m(tuning: &Tuning, deviation_m: f64) -> f64 {
+    let deviation = if deviation_m.is_finite() && deviation_m > 0.0 {
+        deviation_m
+    } else {
+        0.0
+    };
+    let floor = MONITORING_MARGIN_FLOOR_SHARE * tuning.safety_margin_m;
+    if deviation > floor {
+        deviation
+    } else {
+        floor
+    }
+}
+
+/// [`monitor_active`] for an ego that deviates from the path by up to
+/// `deviation_m` (lateral error plus the heading error's reach over the
+/// body, ≥ 0): the check that accepted the path, on its own time grid,
+/// from `start_time_s` on, with the ego inflated by
+/// [`monitoring_margin_m`] (see
+/// [`crate::collision::path_check::check_path_monitored`] for why an
+/// unchanged world keeps the path valid).
+#[must_use]
+pub fn monitor_active_tracked(
+    path: &Path,
+    start_time_s: f64,
+    vehicle: &Vehicle,
+    tuning: &Tuning,
+    targets: &TargetSet,
+    drivable: &DrivableSpace,
+    deviation_m: f64,
+) -> PathValidity {
+    let exit = drivable.check_path_monitored(path, vehicle, tuning, start_time_s);
+    let collision = check_path_monitored(
+        path,
+        vehicle,
+        tuning,
+        targets,
+        start_time_s,
+        monitoring_margin_m(tuning, deviation_m),
+    );
     let hit = match (
         collision.first_collision_time_s,
         collision.first_collision_earliest_s,

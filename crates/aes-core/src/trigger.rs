@@ -305,6 +305,32 @@ pub fn time_to_collision_s(
     ) else {
         return f64::INFINITY;
     };
+    first_contact_on_path_s(&path, vehicle, tuning, targets, horizon_s)
+}
+
+/// First contact of the ego driving `path` (road-aligned frame at now, the
+/// frame of `targets`, predicted from τ = 0) with any target before
+/// `horizon_s`, s (+∞: none). The method of [`time_to_collision_s`]
+/// (coarse [`check_path`] prefilter, then the conservative fine scan): never
+/// later than the true first contact, for motion along the heading at most
+/// one fine step earlier. Shared by the TTC and by the braked-path check of
+/// [`crate::braking`], so that both decide "collides" with the same bodies,
+/// margin and predictions.
+///
+/// # Errors
+/// None; infallible.
+#[must_use]
+pub fn first_contact_on_path_s(
+    path: &Path,
+    vehicle: &Vehicle,
+    tuning: &Tuning,
+    targets: &TargetSet,
+    horizon_s: f64,
+) -> f64 {
+    if targets.is_empty() {
+        return f64::INFINITY;
+    }
+    let path = *path;
     // 1. Coarse prefilter.
     let coarse = check_path(&path, vehicle, tuning, targets, 0.0);
     let Some(earliest_s) = coarse.first_collision_earliest_s else {

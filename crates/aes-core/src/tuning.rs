@@ -7,6 +7,7 @@ use heapless::Vec;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_finite, check_positive, check_range, AesError};
+use crate::policy::InterventionPolicy;
 use crate::limits::{LATERAL_ACCEL_TABLE_LEN, MAX_COARSE_SAMPLES, MAX_PATHS_PER_SIDE};
 
 /// One point of the speed-scheduled lateral-acceleration threshold table.
@@ -85,6 +86,22 @@ pub struct Tuning {
     /// Share of the virtual control effort given to differential braking in
     /// the combined mode, in [0, 1] (see `control::gains`).
     pub combined_brake_share: f64,
+
+    // ---- the emergency policy: braking and steering as one function ----
+    /// Which branch acts while braking alone still avoids the collision
+    /// ([`crate::policy`]). Optional in a file (default `brake_first`).
+    #[serde(default)]
+    pub intervention_policy: InterventionPolicy,
+    /// Decision margin of the last-moment braking, s: the AES brakes when
+    /// braking started one cycle plus this margin later would no longer
+    /// avoid ([`crate::braking`]). Optional in a file (default 0.2 s, the
+    /// AEB baseline's TTC margin).
+    #[serde(default = "default_brake_margin_s")]
+    pub brake_margin_s: f64,
+}
+
+fn default_brake_margin_s() -> f64 {
+    0.2
 }
 
 impl Default for Tuning {
@@ -156,6 +173,8 @@ impl Tuning {
             controller_poles_per_s: [-4.0, -5.0],
             brake_split_front: 0.6,
             combined_brake_share: 0.5,
+            intervention_policy: InterventionPolicy::BrakeFirst,
+            brake_margin_s: default_brake_margin_s(),
         }
     }
 
@@ -341,6 +360,13 @@ impl Tuning {
             0.0,
             1.0,
             "must be in [0, 1]",
+        )?;
+        check_range(
+            "brake_margin_s",
+            self.brake_margin_s,
+            0.0,
+            2.0,
+            "must be in [0, 2] s",
         )?;
         Ok(())
     }

@@ -15,6 +15,7 @@ use aes_core::aes::{Aes, AesConfig, EgoState, StepInput, StepOutput};
 use aes_core::control::ControlMode;
 use aes_core::drivable::DrivableSpace;
 use aes_core::geometry::Obb;
+use aes_core::policy::{Intervention, InterventionPolicy};
 use aes_core::state_machine::AesState;
 use aes_core::target::{Target, TargetKind, TargetSet};
 use aes_core::{Tuning, Vehicle};
@@ -108,9 +109,21 @@ struct Run {
     aes: Aes,
 }
 
+/// A run under the paper's policy (the evasion tests below: the standing
+/// pedestrian 45 m ahead could also be braked for).
 fn run(walker: Walker, change: Option<(f64, Walker)>, duration_s: f64) -> Run {
+    run_with(InterventionPolicy::Paper, walker, change, duration_s)
+}
+
+fn run_with(
+    policy: InterventionPolicy,
+    walker: Walker,
+    change: Option<(f64, Walker)>,
+    duration_s: f64,
+) -> Run {
     let vehicle = Vehicle::passenger_car();
-    let tuning = Tuning::standard();
+    let mut tuning = Tuning::standard();
+    tuning.intervention_policy = policy;
     let mut aes = Aes::new(AesConfig {
         mode: ControlMode::Combined,
         ..AesConfig::standard(vehicle, tuning)
@@ -338,10 +351,79 @@ fn no_feasible_replan_aborts() {
         r.outputs[abort].reason,
         aes_core::state_machine::TransitionReason::NoFeasibleReplan
     );
-    // After the abort the commands are released.
-    let o = &r.outputs[abort];
-    assert_eq!(o.yaw_moment_nm, 0.0);
-    assert!(o.brake_forces_n.iter().all(|f| *f == 0.0));
+    // After the abort the steering and the yaw moment are released and the
+    // brakes act at full capability (mitigation), symmetric left/right.
+    for o in &r.outputs[abort..] {
+        assert_eq!(o.yaw_moment_nm, 0.0);
+        assert_eq!(o.intervention, Intervention::Braking, "{:?}", o.state);
+        assert!(o.deceleration_request_mps2 > 8.0, "{}", o.deceleration_request_mps2);
+        let f = o.brake_forces_n;
+        assert!((f[0] - f[1]).abs() < 1e-9 && (f[2] - f[3]).abs() < 1e-9);
+        assert!(f.iter().sum::<f64>() > 0.0);
+    }
+}
+
+/// The default policy with the same standing pedestrian 45 m ahead at
+/// 20 m/s (μ = 1: a stop needs ≈ 24 m): braking alone avoids, so the AES
+/// does not steer; it brakes from the last moment on and stops short.
+#[test]
+fn standing_pedestrian_far_ahead_is_braked_for_not_evaded() {
+    let r = run_with(
+        InterventionPolicy::BrakeFirst,
+        Walker {
+            x_m: 45.0,
+            y_m: 0.0,
+            vx_mps: 0.0,
+            vy_mps: 0.0,
+        },
+        None,
+        6.0,
+    );
+    assert!(!r.states.contains(&AesState::InRegulation));
+    assert!(r.outputs.iter().all(|o| o.steering_angle_rad == 0.0));
+    assert!(r.outputs.iter().all(|o| !o.intervention.is_evading()));
+    let braking = r
+        .outputs
+        .iter()
+        .position(|o| o.intervention == Intervention::Braking)
+        .expect("never braked");
+    // Last moment: braking did not start while it could still wait, i.e.
+    // not before the gap fell below about stopping distance + margin.
+    let t_brake = braking as f64 * 0.01;
+    let gap_at_brake = 45.0 - 0.25 - 20.0 * t_brake - Vehicle::passenger_car().cog_to_front_bumper_m();
+    assert!(gap_at_brake < 32.0 && gap_at_brake > 22.0, "gap {gap_at_brake} at {t_brake}");
+    // Held to the end, and the car stops before the pedestrian.
+    assert!(r.outputs[braking..]
+        .iter()
+        .all(|o| o.intervention == Intervention::Braking));
+    assert!(r.min_clearance_m > 0.0, "clearance {}", r.min_clearance_m);
+    // Warn first: the same scene only warns (nobody brakes in this plant,
+    // so the car reaches the point where braking cannot avoid any more and
+    // then evades or mitigates).
+    let r = run_with(
+        InterventionPolicy::WarnFirst,
+        Walker {
+            x_m: 45.0,
+            y_m: 0.0,
+            vx_mps: 0.0,
+            vy_mps: 0.0,
+        },
+        None,
+        6.0,
+    );
+    let warn = r
+        .outputs
+        .iter()
+        .position(|o| o.intervention == Intervention::Warning)
+        .expect("never warned");
+    assert!(warn as f64 * 0.01 <= t_brake + 0.02);
+    let acted = r
+        .outputs
+        .iter()
+        .position(|o| o.intervention != Intervention::None && o.intervention != Intervention::Warning)
+        .expect("never acted");
+    assert!(!r.outputs[acted].braking_avoids);
+    assert!(r.min_clearance_m > 0.0, "clearance {}", r.min_clearance_m);
 }
 
 #[test]

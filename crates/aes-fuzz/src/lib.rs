@@ -600,6 +600,7 @@ impl Case {
                 } else {
                     1.0
                 },
+                driver_brake_override: rng.random_bool(p * 0.2),
             };
             let aes = &mut self.aes;
             let out = match catch_unwind(AssertUnwindSafe(|| aes.step(&input))) {

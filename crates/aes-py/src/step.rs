@@ -537,6 +537,7 @@ impl PyAes {
                 fatal: fatal_fault,
             },
             mu,
+            driver_brake_override,
         };
         let aes = &mut self.inner;
         let out = py.detach(|| aes.step(&input));

@@ -23,8 +23,12 @@
 //!   it steers, the driver's angle otherwise), enable,
 //!   no fault, no driver override;
 //! - output: the steering command when the AES steers (`active_mode` is
-//!   Steering or Combined), else the driver's; the four brake forces; the
-//!   state and the trigger figures as `aes.*` status channels.
+//!   Steering or Combined), else the driver's; the four brake forces (the
+//!   deceleration request and the yaw moment); the state, the trigger
+//!   figures and the acting branch of the policy (`aes.intervention`: the
+//!   code of `aes_core::policy::Intervention`, 0 none … 4
+//!   evading_with_braking; `aes.decel_request_mps2`, `aes.braking_avoids`)
+//!   as `aes.*` status channels.
 //!
 //! Capacity: more sensed objects than `aes_core::limits::MAX_TARGETS` are
 //! refused by the core's `TargetSet`; the adapter reports the number it
@@ -225,6 +229,7 @@ impl Controller for AesController {
             reset: false,
             faults: Faults::default(),
             mu: input.road.friction_coefficient,
+            driver_brake_override: false,
         };
         let out = self.aes.step(&step_input);
         self.last = Some(out);
@@ -272,6 +277,15 @@ impl Controller for AesController {
                     "aes.manoeuvre_time_s".into(),
                     out.manoeuvre_time_s.unwrap_or(f64::NAN),
                 ),
+                (
+                    "aes.intervention".into(),
+                    f64::from(out.intervention.code()),
+                ),
+                (
+                    "aes.decel_request_mps2".into(),
+                    out.deceleration_request_mps2,
+                ),
+                ("aes.braking_avoids".into(), flag(out.braking_avoids)),
             ],
         }
     }

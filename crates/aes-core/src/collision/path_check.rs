@@ -450,6 +450,98 @@ pub fn check_path(
     result
 }
 
+/// The monitoring check of an active path at path time `now_s` (clamped to
+/// [0, t9]; NaN → 0) against the current `targets` (in the path's frame,
+/// predicted from now), on **the grid of the check that accepted the path**
+/// (the trigger's [`TimeGrid`] from 0, step `tuning.coarse_dt_s`), with the
+/// ego inflated by `margin_m` instead of `tuning.safety_margin_m`:
+///
+/// 1. the instant `now_s` itself, exactly: the bare body inflated by
+///    `margin_m` against each target's box now (no growth);
+/// 2. every sample t_k ≥ `now_s` of the trigger's grid, with its window
+///    ±h of that grid, targets predicted at τ = t_k − `now_s`.
+///
+/// **Agreement with the trigger.** For a world that has not changed since
+/// the path was accepted (every target now where its prediction at the
+/// trigger put it, moving as predicted) and `margin_m ≤
+/// tuning.safety_margin_m`, this check finds no collision: each sample of 2
+/// is a sample of the accepted check with the same ego boxes (same path,
+/// same time bits), targets at the same predicted poses and the same growth,
+/// and a smaller ego; the instant of 1 lies in the window of an accepted
+/// sample, whose grown boxes contain both bare bodies at every instant of
+/// it. The part of [now, t_k) before the first sample of 2 is covered by 1
+/// and by the window of the sample before, checked in the cycles before now
+/// (at most one coarse step old). Tested by
+/// `tests/trigger_monitor_agreement.rs`.
+#[must_use]
+pub fn check_path_monitored(
+    path: &Path,
+    vehicle: &Vehicle,
+    tuning: &Tuning,
+    targets: &TargetSet,
+    now_s: f64,
+    margin_m: f64,
+) -> PathCollision {
+    let end = path.duration_s();
+    let now = clamp(now_s, 0.0, end);
+    let grid = TimeGrid::new(0.0, end, tuning.coarse_dt_s);
+    let h = grid.half_window_s();
+    let margin = if margin_m.is_finite() && margin_m > 0.0 {
+        margin_m
+    } else {
+        0.0
+    };
+    let mut result = PathCollision {
+        first_collision_time_s: None,
+        first_collision_earliest_s: None,
+        target_index: None,
+        counts: StageCounts::default(),
+        min_distance_m: f64::INFINITY,
+        min_distance_per_sample_m: Vec::new(),
+        grid,
+    };
+    // 1. Now, exactly.
+    let sample_now = path.sample_at(now);
+    let body_now = PreparedObb::new(ego_body_at(&sample_now, vehicle, margin));
+    for (index, tracked) in targets.iter().enumerate() {
+        let decision = check_prepared(&body_now, &PreparedObb::new(tracked.pose_at(0.0)));
+        result.counts.record(decision);
+        if decision.is_collision() {
+            result.first_collision_time_s = Some(now);
+            result.first_collision_earliest_s = Some(now);
+            result.target_index = Some(index);
+            result.min_distance_m = 0.0;
+            return result;
+        }
+    }
+    // 2. The accepted grid's samples from now on.
+    let mut instants: Vec<TargetInstant, { crate::limits::MAX_TARGETS }> = Vec::new();
+    for t in grid.times().filter(|t| *t >= now) {
+        let sample = path.sample_at(t);
+        let bare = ego_body_at(&sample, vehicle, 0.0);
+        let (bare, ego) = ego_boxes_from(path, &sample, &bare, vehicle, margin, h);
+        let tau = t - now;
+        instants.clear();
+        for tracked in targets.iter() {
+            // Capacity: a TargetSet holds at most MAX_TARGETS.
+            let _ = instants.push(TargetInstant::new(tracked, tau, h));
+        }
+        let (hit, nearest) = check_sample(&bare, &ego, &instants, &mut result.counts);
+        // Capacity: the grid has at most MAX_COARSE_SAMPLES samples.
+        let _ = result.min_distance_per_sample_m.push(nearest);
+        if nearest < result.min_distance_m {
+            result.min_distance_m = nearest;
+        }
+        if let Some(index) = hit {
+            result.first_collision_time_s = Some(t);
+            result.first_collision_earliest_s = Some(if t - h > now { t - h } else { now });
+            result.target_index = Some(index);
+            break;
+        }
+    }
+    result
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

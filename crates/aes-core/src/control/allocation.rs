@@ -122,6 +122,103 @@ pub fn allocate_brakes(
     }
 }
 
+/// Brake forces for a deceleration request `decel_mps2` (≥ 0) together with
+/// a yaw moment `yaw_moment_nm`, within `wheel_force_limits_n`.
+///
+/// 1. **Deceleration**: m·a split over the axles in proportion to their
+///    quasi-static loads at a (ideal brake-force distribution: front share
+///    (g·b + a·h)/(g·l), clamped to [0, 1]), half per wheel, each wheel
+///    clipped to its limit.
+/// 2. **Yaw moment** on top: the side force 2|M_z|/t_w is added to the
+///    braking side within each wheel's remaining headroom (front share
+///    `brake_split_front`, the excess to the other wheel of the side);
+///    what does not fit is taken off the other side's deceleration forces
+///    (which turns the car the same way). The yaw moment is kept at the
+///    cost of deceleration; only when the braking side is at its limits and
+///    the other side is released is it short (`saturated`).
+///
+/// Never fails: non-finite inputs count as 0.
+#[must_use]
+pub fn allocate_deceleration_and_yaw_moment(
+    vehicle: &Vehicle,
+    tuning: &Tuning,
+    decel_mps2: f64,
+    yaw_moment_nm: f64,
+    wheel_force_limits_n: [f64; 4],
+) -> BrakeAllocation {
+    let limits = wheel_force_limits_n.map(sane_limit);
+    let a = if decel_mps2.is_finite() && decel_mps2 > 0.0 {
+        decel_mps2
+    } else {
+        0.0
+    };
+    let m_z = if yaw_moment_nm.is_finite() && vehicle.track_width_m > 0.0 {
+        yaw_moment_nm
+    } else {
+        0.0
+    };
+    let l = vehicle.wheelbase_m();
+    let front_share = clamp(
+        (GRAVITY_MPS2 * vehicle.cog_to_rear_axle_m + a * vehicle.cog_height_m) / (GRAVITY_MPS2 * l),
+        0.0,
+        1.0,
+    );
+    let total = vehicle.mass_kg * a;
+    let base_front = 0.5 * total * front_share;
+    let base_rear = 0.5 * total - base_front;
+    let mut forces = [base_front, base_front, base_rear, base_rear];
+    for (f, lim) in forces.iter_mut().zip(limits) {
+        *f = clamp(*f, 0.0, lim);
+    }
+    let mut saturated = false;
+    if m_z != 0.0 {
+        let (front_idx, rear_idx, other_front, other_rear) = if m_z > 0.0 {
+            (FL, RL, FR, RR)
+        } else {
+            (FR, RR, FL, RL)
+        };
+        let i_f = clamp(tuning.brake_split_front, 0.0, 1.0);
+        let mut needed = 2.0 * crate::math::abs(m_z) / vehicle.track_width_m;
+        let get = |f: &[f64; 4], i: usize| f.get(i).copied().unwrap_or(0.0);
+        let lim = |i: usize| limits.get(i).copied().unwrap_or(0.0);
+        // Add to the braking side within its headroom.
+        let head_front = (lim(front_idx) - get(&forces, front_idx)).max(0.0);
+        let head_rear = (lim(rear_idx) - get(&forces, rear_idx)).max(0.0);
+        let mut add_front = (i_f * needed).min(head_front);
+        let mut add_rear = (needed - add_front).min(head_rear);
+        add_front = (needed - add_rear).min(head_front);
+        add_rear = add_rear.max(0.0);
+        add_front = add_front.max(0.0);
+        needed -= add_front + add_rear;
+        if let Some(f) = forces.get_mut(front_idx) {
+            *f += add_front;
+        }
+        if let Some(f) = forces.get_mut(rear_idx) {
+            *f += add_rear;
+        }
+        // Release the other side for the rest.
+        for i in [other_front, other_rear] {
+            if needed <= 0.0 {
+                break;
+            }
+            if let Some(f) = forces.get_mut(i) {
+                let take = f.min(needed);
+                *f -= take;
+                needed -= take;
+            }
+        }
+        saturated = needed > 1e-9;
+    }
+    for (f, lim) in forces.iter_mut().zip(limits) {
+        *f = clamp(*f, 0.0, lim);
+    }
+    BrakeAllocation {
+        forces_n: forces,
+        achieved_yaw_moment_nm: yaw_moment_of_forces_nm(vehicle, forces),
+        saturated,
+    }
+}
+
 /// Largest brake force per wheel [fl, fr, rl, rr], N: μ·F_z with quasi-static
 /// load transfer, capped by `vehicle.max_brake_force_per_wheel_n`, all zero
 /// when `actuator_ok` is false.
@@ -186,6 +283,43 @@ pub fn wheel_force_limits_n(
 #[allow(clippy::arithmetic_side_effects, clippy::needless_range_loop)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn deceleration_with_yaw_moment_keeps_the_moment_within_the_limits() {
+        let v = Vehicle::passenger_car();
+        let t = Tuning::standard();
+        let lim = wheel_force_limits_n(&v, 1.0, -6.0, 0.0, true);
+        // Deceleration only: sums to m·a, symmetric, front-heavy.
+        let a = allocate_deceleration_and_yaw_moment(&v, &t, 6.0, 0.0, lim);
+        let total: f64 = a.forces_n.iter().sum();
+        assert!((total - v.mass_kg * 6.0).abs() < 1e-6, "{total}");
+        assert!((a.forces_n[FL] - a.forces_n[FR]).abs() < 1e-9);
+        assert!(a.forces_n[FL] > a.forces_n[RL]);
+        assert!(a.achieved_yaw_moment_nm.abs() < 1e-9 && !a.saturated);
+        // With a yaw moment: realised exactly, every wheel within its limit,
+        // the deceleration kept where the headroom allows.
+        for m_z in [-3000.0, -500.0, 800.0, 4000.0] {
+            let a = allocate_deceleration_and_yaw_moment(&v, &t, 3.0, m_z, lim);
+            assert!((a.achieved_yaw_moment_nm - m_z).abs() < 1e-6, "{m_z}: {a:?}");
+            for i in 0..4 {
+                assert!(a.forces_n[i] >= 0.0 && a.forces_n[i] <= lim[i] + 1e-9);
+            }
+            let total: f64 = a.forces_n.iter().sum();
+            assert!(total >= v.mass_kg * 3.0 - 1e-6, "{m_z}: {total}");
+        }
+        // At full deceleration (every wheel at its limit) the moment is
+        // realised by releasing the other side.
+        let cap = crate::capability::max_deceleration_mps2(&v, 1.0, 1.0, 1.0, 1.0);
+        let lim = wheel_force_limits_n(&v, 1.0, cap, 0.0, true);
+        let a = allocate_deceleration_and_yaw_moment(&v, &t, -cap, 2000.0, lim);
+        assert!((a.achieved_yaw_moment_nm - 2000.0).abs() < 1e-6, "{a:?}");
+        // Beyond what one side can give: saturated, the other side released.
+        let a = allocate_deceleration_and_yaw_moment(&v, &t, 0.0, 1e6, lim);
+        assert!(a.saturated && a.forces_n[FR] == 0.0 && a.forces_n[RR] == 0.0);
+        // Non-finite inputs: nothing.
+        let a = allocate_deceleration_and_yaw_moment(&v, &t, f64::NAN, f64::NAN, lim);
+        assert_eq!(a.forces_n, [0.0; 4]);
+    }
 
     #[test]
     fn static_limits_sum_to_mu_m_g_when_uncapped() {

@@ -43,6 +43,7 @@ pub struct Cycle {
     pub reset: bool,
     pub faults: Faults,
     pub mu: f64,
+    pub driver_brake_override: bool,
 }
 
 impl Cycle {
@@ -60,6 +61,7 @@ impl Cycle {
             reset: self.reset,
             faults: self.faults,
             mu: self.mu,
+            driver_brake_override: self.driver_brake_override,
         }
     }
 }
@@ -156,6 +158,7 @@ impl Sim {
             reset: false,
             faults: Faults::default(),
             mu: 1.0,
+            driver_brake_override: false,
         }
     }
 

@@ -1,0 +1,442 @@
+//! The emergency policy: braking and steering as one function.
+//!
+//! Each cycle, in this order ([`InterventionPolicy::BrakeFirst`], the
+//! default; `docs/paper-notes.md`, "The emergency policy"):
+//!
+//! 1. **No threat** (the no-intervention path collides with nothing within
+//!    the TTC horizon): nothing.
+//! 2. **Braking alone still avoids** ([`crate::braking::assess_braking`]:
+//!    the braked path from now collides with nothing): no steering; the
+//!    paper's evasive trigger is held at [`TriggerDecision::Warning`]
+//!    ([`gate_trigger`]). Brake at full capability from the last moment on
+//!    (braking one decision interval later would no longer avoid), as an
+//!    AEB would ([`InterventionPolicy::WarnFirst`]: warn only, the driver or
+//!    a separate AEB brakes).
+//! 3. **Braking alone can no longer avoid**: brake at full capability
+//!    (mitigation) from that cycle on, keep planning evasive paths from the
+//!    braking state, and start the evasion by the paper's trigger (TTC ≤
+//!    TTE + t_margin, or TTC < TTE with a verified path); the evasion's path
+//!    then owns the longitudinal command (its pre-braking phase, scenarios
+//!    1–3). Why mitigation braking in the window between "braking can no
+//!    longer avoid" and the paper's trigger rather than steering at once:
+//!    see the notes; in short, the car is then braking at least from the
+//!    moment an AEB would, so whatever happens to the evasion later, the
+//!    impact speed is not above the AEB-only car's, and the paths planned
+//!    from the lower speed are shorter.
+//! 4. **No feasible path, an abort, or the driver overrides the steering**:
+//!    brake at full capability (mitigation) unless the driver overrides the
+//!    brakes.
+//!
+//! [`InterventionPolicy::Paper`] is the paper's AES alone: the trigger is
+//! not held while braking suffices (the paper's lane-change experiment,
+//! where the car could also have stopped, evades), with the mitigation
+//! braking of 3–4.
+//!
+//! Braking, once started, is held (no chattering at the last-moment
+//! boundary: braking changes the assessment it was started by) until the
+//! threat is gone: the no-intervention path at max(v, `min_speed_mps`) is
+//! collision free (a stopped car in front keeps the brake applied at
+//! standstill), or until the driver overrides the brakes, the function is
+//! switched off, or an evasion starts.
+
+use core::fmt;
+use core::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::braking::BrakingAssessment;
+use crate::trigger::TriggerDecision;
+
+/// Which branch acts while braking alone still avoids (module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InterventionPolicy {
+    /// Brake at the last moment while braking avoids, steer only when it no
+    /// longer does (the default).
+    #[default]
+    BrakeFirst,
+    /// Warn only while braking avoids, steer only when it no longer does.
+    WarnFirst,
+    /// The paper's trigger alone: evade whenever TTC ≤ TTE + t_margin,
+    /// even when braking would also avoid.
+    Paper,
+}
+
+impl InterventionPolicy {
+    /// Every policy, in declaration order.
+    pub const ALL: [Self; 3] = [Self::BrakeFirst, Self::WarnFirst, Self::Paper];
+
+    /// The name used in TOML and Python.
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::BrakeFirst => "brake_first",
+            Self::WarnFirst => "warn_first",
+            Self::Paper => "paper",
+        }
+    }
+}
+
+impl fmt::Display for InterventionPolicy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for InterventionPolicy {
+    type Err = crate::AesError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|p| p.as_str() == s)
+            .ok_or(crate::AesError::OutOfRange {
+                field: "intervention_policy",
+                expected: "one of brake_first, warn_first, paper",
+            })
+    }
+}
+
+/// The branch that acted in a cycle ([`crate::aes::StepOutput::intervention`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Intervention {
+    /// Nothing (no threat, or braking can still wait).
+    #[default]
+    None,
+    /// The driver is warned (the paper's warning, or the last moment to
+    /// brake under [`InterventionPolicy::WarnFirst`]).
+    Warning,
+    /// The brakes act (last-moment braking or mitigation), no steering.
+    Braking,
+    /// The evasive manoeuvre runs without a deceleration request.
+    Evading,
+    /// The evasive manoeuvre runs with a deceleration request (its
+    /// pre-braking phase).
+    EvadingWithBraking,
+}
+
+impl Intervention {
+    /// Every value, in declaration order.
+    pub const ALL: [Self; 5] = [
+        Self::None,
+        Self::Warning,
+        Self::Braking,
+        Self::Evading,
+        Self::EvadingWithBraking,
+    ];
+
+    /// Lower-case name (Python, the simulator's summary).
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::Warning => "warning",
+            Self::Braking => "braking",
+            Self::Evading => "evading",
+            Self::EvadingWithBraking => "evading_with_braking",
+        }
+    }
+
+    /// Numeric code for logs: the position in [`Intervention::ALL`].
+    #[must_use]
+    pub const fn code(self) -> u8 {
+        match self {
+            Self::None => 0,
+            Self::Warning => 1,
+            Self::Braking => 2,
+            Self::Evading => 3,
+            Self::EvadingWithBraking => 4,
+        }
+    }
+
+    /// Whether the car is steered by the AES.
+    #[must_use]
+    pub const fn is_evading(self) -> bool {
+        matches!(self, Self::Evading | Self::EvadingWithBraking)
+    }
+}
+
+impl fmt::Display for Intervention {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for Intervention {
+    type Err = crate::AesError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|i| i.as_str() == s)
+            .ok_or(crate::AesError::OutOfRange {
+                field: "intervention",
+                expected: "one of none, warning, braking, evading, evading_with_braking",
+            })
+    }
+}
+
+/// The trigger the state machine sees (module docs, step 2): under
+/// [`InterventionPolicy::BrakeFirst`] and [`InterventionPolicy::WarnFirst`]
+/// a Regulation or TooLate decision becomes Warning while braking alone
+/// still avoids; [`InterventionPolicy::Paper`] passes it unchanged.
+#[must_use]
+pub fn gate_trigger(
+    policy: InterventionPolicy,
+    assessment: &BrakingAssessment,
+    trigger: TriggerDecision,
+) -> TriggerDecision {
+    match (policy, trigger) {
+        (
+            InterventionPolicy::BrakeFirst | InterventionPolicy::WarnFirst,
+            TriggerDecision::Regulation | TriggerDecision::TooLate,
+        ) if assessment.braking_avoids() => TriggerDecision::Warning,
+        _ => trigger,
+    }
+}
+
+/// The memory of the longitudinal branch: whether braking was started and
+/// is held.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct BrakingLatch {
+    /// The brakes are applied at full capability (held, module docs).
+    pub braking: bool,
+}
+
+/// The facts of one cycle the longitudinal branch decides on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LongitudinalInput {
+    /// The policy.
+    pub policy: InterventionPolicy,
+    /// The function is enabled and its inputs are usable this cycle (a
+    /// cycle without usable perception keeps the latch as it is).
+    pub enabled: bool,
+    /// Perception and the ego state were usable: the facts below are fresh.
+    pub fresh: bool,
+    /// The no-intervention path (current speed) collides within the TTC
+    /// horizon.
+    pub threat: bool,
+    /// The no-intervention path at max(v, `min_speed_mps`) collides: the
+    /// threat that holds the latch (module docs).
+    pub threat_at_floor_speed: bool,
+    /// Braking assessment of this cycle.
+    pub assessment: BrakingAssessment,
+    /// The evasive manoeuvre runs (after the state machine of this cycle).
+    pub evading: bool,
+    /// An evasion ended this cycle before completion (abort, driver
+    /// steering override, no feasible replan).
+    pub evasion_aborted: bool,
+    /// The driver overrides the brakes (accelerator, kick-down).
+    pub driver_brake_override: bool,
+}
+
+/// The longitudinal decision of one cycle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LongitudinalDecision {
+    /// Deceleration request of the braking branch, m/s² (≥ 0; 0 while
+    /// evading: the path owns the longitudinal command then).
+    pub deceleration_mps2: f64,
+    /// The braking branch brakes this cycle.
+    pub braking: bool,
+    /// Under [`InterventionPolicy::WarnFirst`]: the last moment to brake has
+    /// come and the driver is warned instead.
+    pub warn_to_brake: bool,
+}
+
+/// One cycle of the longitudinal branch (module docs): updates `latch` and
+/// returns the request. Infallible.
+#[must_use]
+pub fn decide_longitudinal(
+    latch: &mut BrakingLatch,
+    input: &LongitudinalInput,
+) -> LongitudinalDecision {
+    let a = &input.assessment;
+    let mut decision = LongitudinalDecision {
+        deceleration_mps2: 0.0,
+        braking: false,
+        warn_to_brake: false,
+    };
+    if !input.enabled || input.driver_brake_override || input.evading {
+        latch.braking = false;
+        return decision;
+    }
+    if input.fresh {
+        if latch.braking && !input.threat_at_floor_speed {
+            latch.braking = false;
+        }
+        let cannot_avoid = input.threat && !a.braking_avoids();
+        let last_moment = input.threat && !a.braking_can_wait();
+        let start = input.evasion_aborted && input.threat_at_floor_speed
+            || match input.policy {
+                InterventionPolicy::BrakeFirst => last_moment,
+                InterventionPolicy::WarnFirst | InterventionPolicy::Paper => cannot_avoid,
+            };
+        if start {
+            latch.braking = true;
+        }
+        decision.warn_to_brake =
+            !latch.braking && input.policy == InterventionPolicy::WarnFirst && last_moment;
+    }
+    if latch.braking && a.capability_mps2 > 0.0 {
+        decision.braking = true;
+        decision.deceleration_mps2 = a.capability_mps2;
+    }
+    decision
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::float_cmp)]
+mod tests {
+    use super::*;
+
+    const CAP: f64 = 9.0;
+
+    fn assessment(avoids: bool, can_wait: bool) -> BrakingAssessment {
+        BrakingAssessment {
+            capability_mps2: CAP,
+            braked_contact_s: if avoids { f64::INFINITY } else { 1.0 },
+            delayed_braked_contact_s: if can_wait { f64::INFINITY } else { 1.0 },
+        }
+    }
+
+    fn input(policy: InterventionPolicy, avoids: bool, can_wait: bool) -> LongitudinalInput {
+        LongitudinalInput {
+            policy,
+            enabled: true,
+            fresh: true,
+            threat: true,
+            threat_at_floor_speed: true,
+            assessment: assessment(avoids, can_wait),
+            evading: false,
+            evasion_aborted: false,
+            driver_brake_override: false,
+        }
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for i in Intervention::ALL {
+            assert_eq!(i.as_str().parse::<Intervention>().unwrap(), i);
+            assert_eq!(Intervention::ALL[usize::from(i.code())], i);
+        }
+        for p in InterventionPolicy::ALL {
+            assert_eq!(p.as_str().parse::<InterventionPolicy>().unwrap(), p);
+        }
+        assert!("Braking".parse::<Intervention>().is_err());
+        assert!("aeb".parse::<InterventionPolicy>().is_err());
+    }
+
+    /// Step 2: the trigger is held at Warning while braking avoids, under
+    /// the two braking-first policies only.
+    #[test]
+    fn trigger_is_held_while_braking_avoids() {
+        use InterventionPolicy as P;
+        use TriggerDecision as T;
+        for policy in P::ALL {
+            for trigger in [T::None, T::Warning, T::Regulation, T::TooLate] {
+                for avoids in [false, true] {
+                    let got = gate_trigger(policy, &assessment(avoids, false), trigger);
+                    let held = avoids
+                        && policy != P::Paper
+                        && matches!(trigger, T::Regulation | T::TooLate);
+                    let want = if held { T::Warning } else { trigger };
+                    assert_eq!(got, want, "{policy} {trigger:?} {avoids}");
+                }
+            }
+        }
+    }
+
+    /// Every branch of the longitudinal decision, each policy.
+    #[test]
+    fn longitudinal_branches() {
+        use InterventionPolicy as P;
+        // (policy, avoids, can_wait) → brakes?
+        let rows = [
+            (P::BrakeFirst, true, true, false),  // braking can wait
+            (P::BrakeFirst, true, false, true),  // last moment: AEB
+            (P::BrakeFirst, false, false, true), // mitigation
+            (P::WarnFirst, true, true, false),
+            (P::WarnFirst, true, false, false), // warns instead
+            (P::WarnFirst, false, false, true), // mitigation
+            (P::Paper, true, true, false),
+            (P::Paper, true, false, false),
+            (P::Paper, false, false, true),
+        ];
+        for (policy, avoids, can_wait, brakes) in rows {
+            let mut latch = BrakingLatch::default();
+            let d = decide_longitudinal(&mut latch, &input(policy, avoids, can_wait));
+            assert_eq!(d.braking, brakes, "{policy} {avoids} {can_wait}");
+            assert_eq!(d.deceleration_mps2, if brakes { CAP } else { 0.0 });
+            assert_eq!(latch.braking, brakes);
+            assert_eq!(
+                d.warn_to_brake,
+                policy == P::WarnFirst && avoids && !can_wait,
+                "{policy}"
+            );
+        }
+    }
+
+    #[test]
+    fn no_threat_no_braking_and_the_latch_holds_until_the_threat_is_gone() {
+        let mut latch = BrakingLatch::default();
+        let mut i = input(InterventionPolicy::BrakeFirst, false, false);
+        i.threat = false;
+        i.threat_at_floor_speed = false;
+        assert!(!decide_longitudinal(&mut latch, &i).braking);
+        // Started at the last moment...
+        let mut i = input(InterventionPolicy::BrakeFirst, true, false);
+        assert!(decide_longitudinal(&mut latch, &i).braking);
+        // ... held once braking makes the braked path avoid with slack ...
+        i.assessment = assessment(true, true);
+        assert!(decide_longitudinal(&mut latch, &i).braking);
+        // ... held at standstill (no threat at the current speed 0, but one
+        // at the floor speed) ...
+        i.threat = false;
+        assert!(decide_longitudinal(&mut latch, &i).braking);
+        // ... held through a cycle without fresh facts ...
+        i.fresh = false;
+        i.threat_at_floor_speed = false;
+        assert!(decide_longitudinal(&mut latch, &i).braking);
+        // ... released when the path is clear.
+        i.fresh = true;
+        assert!(!decide_longitudinal(&mut latch, &i).braking);
+        assert!(!latch.braking);
+    }
+
+    #[test]
+    fn overrides_evasion_and_switch_off_release_the_brakes() {
+        for change in 0..4 {
+            let mut latch = BrakingLatch { braking: true };
+            let mut i = input(InterventionPolicy::BrakeFirst, false, false);
+            match change {
+                0 => i.driver_brake_override = true,
+                1 => i.enabled = false,
+                2 => i.evading = true,
+                _ => {}
+            }
+            let d = decide_longitudinal(&mut latch, &i);
+            assert_eq!(d.braking, change == 3, "{change}");
+        }
+        // No capability (brake fault): nothing to command.
+        let mut latch = BrakingLatch::default();
+        let mut i = input(InterventionPolicy::BrakeFirst, false, false);
+        i.assessment.capability_mps2 = 0.0;
+        assert_eq!(decide_longitudinal(&mut latch, &i).deceleration_mps2, 0.0);
+    }
+
+    /// Step 4: an aborted evasion is followed by braking whenever something
+    /// is still in the way, whatever the policy and the assessment.
+    #[test]
+    fn an_abort_is_followed_by_braking() {
+        for policy in InterventionPolicy::ALL {
+            let mut latch = BrakingLatch::default();
+            let mut i = input(policy, true, true);
+            i.evasion_aborted = true;
+            assert!(decide_longitudinal(&mut latch, &i).braking, "{policy}");
+            let mut latch = BrakingLatch::default();
+            i.threat = false;
+            i.threat_at_floor_speed = false;
+            assert!(!decide_longitudinal(&mut latch, &i).braking, "{policy}");
+        }
+    }
+}
