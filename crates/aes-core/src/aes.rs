@@ -1039,18 +1039,24 @@ impl Aes {
                 threat: facts.is_some_and(|f| f.0),
                 threat_at_floor_speed: facts.is_some_and(|f| f.1),
                 assessment,
+                feasible_path: planned.then_some(events.feasible_path || events.replan_feasible),
                 evading,
                 evasion_aborted,
                 driver_brake_override: input.driver_brake_override,
             },
         );
-        let brake_limits = wheel_force_limits_n(
-            &self.config.vehicle,
-            input.mu,
-            input.ego.accel_x_mps2,
-            input.ego.accel_y_mps2,
-            brake_ok,
-        );
+        // Wheel limits at the deceleration the request itself produces (the
+        // load transfer of the braking capability's fixed point), not at
+        // the measured a_x, which lags the request by the brake build-up.
+        let brake_limits_at = |decel_mps2: f64| {
+            wheel_force_limits_n(
+                &self.config.vehicle,
+                input.mu,
+                -decel_mps2,
+                input.ego.accel_y_mps2,
+                brake_ok,
+            )
+        };
         if longitudinal.braking {
             out.deceleration_request_mps2 = longitudinal.deceleration_mps2;
             out.brake_forces_n = allocate_deceleration_and_yaw_moment(
@@ -1058,7 +1064,7 @@ impl Aes {
                 &self.config.tuning,
                 longitudinal.deceleration_mps2,
                 0.0,
-                brake_limits,
+                brake_limits_at(longitudinal.deceleration_mps2),
             )
             .forces_n;
             out.intervention = Intervention::Braking;
@@ -1129,7 +1135,7 @@ impl Aes {
                         &self.config.tuning,
                         decel,
                         c.commanded_yaw_moment_nm,
-                        brake_limits,
+                        brake_limits_at(decel),
                     );
                     out.brake_forces_n = alloc.forces_n;
                     out.yaw_moment_nm = alloc.achieved_yaw_moment_nm;

@@ -29,8 +29,10 @@
 //!
 //! [`InterventionPolicy::Paper`] is the paper's AES alone: the trigger is
 //! not held while braking suffices (the paper's lane-change experiment,
-//! where the car could also have stopped, evades), with the mitigation
-//! braking of 3–4.
+//! where the car could also have stopped, evades), no braking while a
+//! feasible path waits for the trigger, and the mitigation braking of 4
+//! (no feasible path where braking cannot avoid either, an abort, the
+//! driver's steering override).
 //!
 //! Braking, once started, is held (no chattering at the last-moment
 //! boundary: braking changes the assessment it was started by) until the
@@ -221,6 +223,9 @@ pub struct LongitudinalInput {
     pub threat_at_floor_speed: bool,
     /// Braking assessment of this cycle.
     pub assessment: BrakingAssessment,
+    /// Whether this cycle's planning found a feasible evasive path (None:
+    /// no planning this cycle).
+    pub feasible_path: Option<bool>,
     /// The evasive manoeuvre runs (after the state machine of this cycle).
     pub evading: bool,
     /// An evasion ended this cycle before completion (abort, driver
@@ -269,7 +274,8 @@ pub fn decide_longitudinal(
         let start = input.evasion_aborted && input.threat_at_floor_speed
             || match input.policy {
                 InterventionPolicy::BrakeFirst => last_moment,
-                InterventionPolicy::WarnFirst | InterventionPolicy::Paper => cannot_avoid,
+                InterventionPolicy::WarnFirst => cannot_avoid,
+                InterventionPolicy::Paper => cannot_avoid && input.feasible_path == Some(false),
             };
         if start {
             latch.braking = true;
@@ -307,6 +313,7 @@ mod tests {
             threat: true,
             threat_at_floor_speed: true,
             assessment: assessment(avoids, can_wait),
+            feasible_path: Some(false),
             evading: false,
             evasion_aborted: false,
             driver_brake_override: false,
@@ -360,7 +367,7 @@ mod tests {
             (P::WarnFirst, false, false, true), // mitigation
             (P::Paper, true, true, false),
             (P::Paper, true, false, false),
-            (P::Paper, false, false, true),
+            (P::Paper, false, false, true), // declines: no feasible path
         ];
         for (policy, avoids, can_wait, brakes) in rows {
             let mut latch = BrakingLatch::default();
@@ -373,6 +380,21 @@ mod tests {
                 policy == P::WarnFirst && avoids && !can_wait,
                 "{policy}"
             );
+        }
+    }
+
+    /// The paper's policy does not brake while a feasible path waits for
+    /// the trigger (nor in a cycle without planning); the others do.
+    #[test]
+    fn paper_policy_brakes_only_when_it_declines() {
+        for (feasible, paper_brakes) in [(Some(true), false), (None, false), (Some(false), true)] {
+            for policy in InterventionPolicy::ALL {
+                let mut latch = BrakingLatch::default();
+                let mut i = input(policy, false, false);
+                i.feasible_path = feasible;
+                let want = policy != InterventionPolicy::Paper || paper_brakes;
+                assert_eq!(decide_longitudinal(&mut latch, &i).braking, want, "{policy} {feasible:?}");
+            }
         }
     }
 

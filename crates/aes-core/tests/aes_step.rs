@@ -352,14 +352,22 @@ fn no_feasible_replan_aborts() {
         aes_core::state_machine::TransitionReason::NoFeasibleReplan
     );
     // After the abort the steering and the yaw moment are released and the
-    // brakes act at full capability (mitigation), symmetric left/right.
-    for o in &r.outputs[abort..] {
+    // brakes act at full capability (mitigation) while the pedestrian is
+    // still in the way.
+    let threat_ends = r.outputs[abort..]
+        .iter()
+        .position(|o| o.ttc_s.is_infinite())
+        .map_or(r.outputs.len(), |k| abort + k);
+    assert!(threat_ends > abort);
+    for o in &r.outputs[abort..threat_ends] {
         assert_eq!(o.yaw_moment_nm, 0.0);
         assert_eq!(o.intervention, Intervention::Braking, "{:?}", o.state);
         assert!(o.deceleration_request_mps2 > 8.0, "{}", o.deceleration_request_mps2);
-        let f = o.brake_forces_n;
-        assert!((f[0] - f[1]).abs() < 1e-9 && (f[2] - f[3]).abs() < 1e-9);
-        assert!(f.iter().sum::<f64>() > 0.0);
+        // Each wheel at most its μ·F_z: with the car still yawing the
+        // outer wheels carry more, so the forces need not be symmetric.
+        let total: f64 = o.brake_forces_n.iter().sum();
+        let m = Vehicle::passenger_car().mass_kg;
+        assert!(total > 0.6 * m * o.deceleration_request_mps2, "{total}");
     }
 }
 
