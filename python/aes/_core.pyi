@@ -55,6 +55,8 @@ _Kind = Literal["pedestrian", "cyclist", "vehicle", "static"]
 _Mode = Literal["steering", "braking", "combined"]
 _State = Literal["off", "standby", "monitoring", "warning", "in_regulation", "aborted"]
 _Trigger = Literal["none", "warning", "regulation", "too_late"]
+_Policy = Literal["brake_first", "warn_first", "paper"]
+_Intervention = Literal["none", "warning", "braking", "evading", "evading_with_braking"]
 
 class InputError(ValueError):
     """An input was refused: a bad argument, configuration field or TOML file.
@@ -254,6 +256,8 @@ class Tuning:
         controller_poles_per_s: tuple[_Real, _Real] = (-4.0, -5.0),
         brake_split_front: _Real = 0.6,
         combined_brake_share: _Real = 0.5,
+        intervention_policy: _Policy = "brake_first",
+        brake_margin_s: _Real = 0.2,
     ) -> Tuning: ...
     @staticmethod
     def standard() -> Tuning:
@@ -287,6 +291,8 @@ class Tuning:
         controller_poles_per_s: tuple[_Real, _Real] = ...,
         brake_split_front: _Real = ...,
         combined_brake_share: _Real = ...,
+        intervention_policy: _Policy = ...,
+        brake_margin_s: _Real = ...,
     ) -> Tuning:
         """A validated copy with the given fields changed."""
     @staticmethod
@@ -383,6 +389,15 @@ class Tuning:
     @property
     def combined_brake_share(self) -> float:
         """Share of the control effort given to differential braking in the combined mode."""
+    @property
+    def intervention_policy(self) -> _Policy:
+        """Which branch acts while braking alone still avoids: "brake_first"
+        (brake at the last moment, steer only when braking can no longer
+        avoid), "warn_first" (warn instead of braking) or "paper" (the
+        paper's trigger alone)."""
+    @property
+    def brake_margin_s(self) -> float:
+        """Decision margin of the last-moment braking, s, in [0, 2]."""
 
 @final
 class ScenarioCapability:
@@ -1162,6 +1177,15 @@ class StepOutput:
     @property
     def active_path_invalid(self) -> bool:
         """The active path failed its validity check this cycle."""
+    @property
+    def intervention(self) -> _Intervention:
+        """The branch of the emergency policy that acted this cycle."""
+    @property
+    def deceleration_request_mps2(self) -> float:
+        """Longitudinal deceleration request, m/s² (≥ 0); ``brake_forces_n`` carry it."""
+    @property
+    def braking_avoids(self) -> bool:
+        """Whether braking alone (from now) avoids every predicted collision."""
 
 @final
 class Aes:
@@ -1201,6 +1225,7 @@ class Aes:
         steering_fault: bool = False,
         fatal_fault: bool = False,
         mu: _Real = 1.0,
+        driver_brake_override: bool = False,
     ) -> StepOutput:
         """One cycle of the whole pipeline.
 
@@ -1219,6 +1244,8 @@ class Aes:
             brake_fault, steering_fault: the actuator cannot follow commands.
             fatal_fault: rules out further operation (latched until reset).
             mu: tyre-road friction estimate, valid range [0.05, 1.5].
+            driver_brake_override: the driver overrides the brakes
+                (accelerator, kick-down): the AES does not brake.
 
         Never raises for a per-cycle value (NaN, out of range): the core
         reports it in ``input_issue`` and does not intervene. Runs without the

@@ -320,9 +320,6 @@ pub struct Aes {
     last_time_s: Option<f64>,
     /// The braking branch's memory.
     braking_latch: BrakingLatch,
-    /// Deviation of the ego from the active path at the last control cycle
-    /// (|y_e| + front reach · |ψ_e|), m.
-    tracking_deviation_m: f64,
 }
 
 /// Deceleration of `path` over [τ, τ + dt], m/s² (≥ 0): its pre-braking
@@ -585,7 +582,6 @@ impl Aes {
             replans: 0,
             last_time_s: None,
             braking_latch: BrakingLatch::default(),
-            tracking_deviation_m: 0.0,
         })
     }
 
@@ -647,7 +643,6 @@ impl Aes {
         self.replans = 0;
         self.last_time_s = None;
         self.braking_latch = BrakingLatch::default();
-        self.tracking_deviation_m = 0.0;
     }
 
     /// Classifies `time_s` against the latest accepted time and updates it
@@ -964,7 +959,12 @@ impl Aes {
                         &self.config.tuning,
                         &self.targets_scratch,
                         &m.drivable,
-                        self.tracking_deviation_m,
+                        // The tracking deviation is not added: the trigger's
+                        // safety margin m_s is split into the monitoring
+                        // margin m_s/2 and the tracking-error bound m_s/2
+                        // the controller must hold (docs/paper-notes.md,
+                        // "Trigger and monitoring agree").
+                        0.0,
                     );
                     // A Combined path needs both actuators: after losing one,
                     // replan with the capability of the remaining one.
@@ -1011,7 +1011,6 @@ impl Aes {
         if transition.start_manoeuvre {
             out.started = self.activate_selected(input, plan_mode);
             self.controller_state = ControllerState::default();
-            self.tracking_deviation_m = 0.0;
         } else if transition.replan {
             out.replanned = self.activate_selected(input, plan_mode);
             if out.replanned {
@@ -1118,9 +1117,6 @@ impl Aes {
                 out.lateral_error_m = c.errors.lateral_error_m;
                 out.heading_error_rad = c.errors.heading_error_rad;
                 out.active_mode = c.active_mode;
-                self.tracking_deviation_m = abs(c.errors.lateral_error_m)
-                    + self.config.vehicle.cog_to_front_bumper_m()
-                        * abs(c.errors.heading_error_rad);
                 // The path's pre-braking (scenarios 1–3), with the yaw
                 // moment kept (allocation docs).
                 let decel = if brake_ok {

@@ -41,17 +41,13 @@
 //! standstill), or until the driver overrides the brakes, the function is
 //! switched off, or an evasion starts.
 
-use core::fmt;
-use core::str::FromStr;
-
-use serde::{Deserialize, Serialize};
-
 use crate::braking::BrakingAssessment;
 use crate::trigger::TriggerDecision;
 
 /// Which branch acts while braking alone still avoids (module docs).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+/// Words (TOML, Python): `brake_first`, `warn_first`, `paper`
+/// ([`crate::vocab`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum InterventionPolicy {
     /// Brake at the last moment while braking avoids, steer only when it no
     /// longer does (the default).
@@ -64,42 +60,10 @@ pub enum InterventionPolicy {
     Paper,
 }
 
-impl InterventionPolicy {
-    /// Every policy, in declaration order.
-    pub const ALL: [Self; 3] = [Self::BrakeFirst, Self::WarnFirst, Self::Paper];
-
-    /// The name used in TOML and Python.
-    #[must_use]
-    pub const fn as_str(self) -> &'static str {
-        match self {
-            Self::BrakeFirst => "brake_first",
-            Self::WarnFirst => "warn_first",
-            Self::Paper => "paper",
-        }
-    }
-}
-
-impl fmt::Display for InterventionPolicy {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-impl FromStr for InterventionPolicy {
-    type Err = crate::AesError;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .into_iter()
-            .find(|p| p.as_str() == s)
-            .ok_or(crate::AesError::OutOfRange {
-                field: "intervention_policy",
-                expected: "one of brake_first, warn_first, paper",
-            })
-    }
-}
-
 /// The branch that acted in a cycle ([`crate::aes::StepOutput::intervention`]).
+/// Words: `none`, `warning`, `braking`, `evading`,
+/// `evading_with_braking`; [`Intervention::index`] is the numeric code of
+/// the simulator's `aes.intervention` channel ([`crate::vocab`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Intervention {
     /// Nothing (no threat, or braking can still wait).
@@ -118,63 +82,10 @@ pub enum Intervention {
 }
 
 impl Intervention {
-    /// Every value, in declaration order.
-    pub const ALL: [Self; 5] = [
-        Self::None,
-        Self::Warning,
-        Self::Braking,
-        Self::Evading,
-        Self::EvadingWithBraking,
-    ];
-
-    /// Lower-case name (Python, the simulator's summary).
-    #[must_use]
-    pub const fn as_str(self) -> &'static str {
-        match self {
-            Self::None => "none",
-            Self::Warning => "warning",
-            Self::Braking => "braking",
-            Self::Evading => "evading",
-            Self::EvadingWithBraking => "evading_with_braking",
-        }
-    }
-
-    /// Numeric code for logs: the position in [`Intervention::ALL`].
-    #[must_use]
-    pub const fn code(self) -> u8 {
-        match self {
-            Self::None => 0,
-            Self::Warning => 1,
-            Self::Braking => 2,
-            Self::Evading => 3,
-            Self::EvadingWithBraking => 4,
-        }
-    }
-
     /// Whether the car is steered by the AES.
     #[must_use]
     pub const fn is_evading(self) -> bool {
         matches!(self, Self::Evading | Self::EvadingWithBraking)
-    }
-}
-
-impl fmt::Display for Intervention {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-impl FromStr for Intervention {
-    type Err = crate::AesError;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .into_iter()
-            .find(|i| i.as_str() == s)
-            .ok_or(crate::AesError::OutOfRange {
-                field: "intervention",
-                expected: "one of none, warning, braking, evading, evading_with_braking",
-            })
     }
 }
 
@@ -322,12 +233,13 @@ mod tests {
 
     #[test]
     fn names_round_trip() {
-        for i in Intervention::ALL {
-            assert_eq!(i.as_str().parse::<Intervention>().unwrap(), i);
-            assert_eq!(Intervention::ALL[usize::from(i.code())], i);
+        for (k, i) in Intervention::VARIANTS.iter().enumerate() {
+            assert_eq!(i.as_str().parse::<Intervention>().unwrap(), *i);
+            assert_eq!(i.index(), k);
         }
-        for p in InterventionPolicy::ALL {
-            assert_eq!(p.as_str().parse::<InterventionPolicy>().unwrap(), p);
+        assert_eq!(Intervention::EvadingWithBraking.as_str(), "evading_with_braking");
+        for p in InterventionPolicy::VARIANTS {
+            assert_eq!(p.as_str().parse::<InterventionPolicy>().unwrap(), *p);
         }
         assert!("Braking".parse::<Intervention>().is_err());
         assert!("aeb".parse::<InterventionPolicy>().is_err());
@@ -339,7 +251,7 @@ mod tests {
     fn trigger_is_held_while_braking_avoids() {
         use InterventionPolicy as P;
         use TriggerDecision as T;
-        for policy in P::ALL {
+        for policy in P::VARIANTS.iter().copied() {
             for trigger in [T::None, T::Warning, T::Regulation, T::TooLate] {
                 for avoids in [false, true] {
                     let got = gate_trigger(policy, &assessment(avoids, false), trigger);
@@ -388,7 +300,7 @@ mod tests {
     #[test]
     fn paper_policy_brakes_only_when_it_declines() {
         for (feasible, paper_brakes) in [(Some(true), false), (None, false), (Some(false), true)] {
-            for policy in InterventionPolicy::ALL {
+            for policy in InterventionPolicy::VARIANTS.iter().copied() {
                 let mut latch = BrakingLatch::default();
                 let mut i = input(policy, false, false);
                 i.feasible_path = feasible;
@@ -450,7 +362,7 @@ mod tests {
     /// is still in the way, whatever the policy and the assessment.
     #[test]
     fn an_abort_is_followed_by_braking() {
-        for policy in InterventionPolicy::ALL {
+        for policy in InterventionPolicy::VARIANTS.iter().copied() {
             let mut latch = BrakingLatch::default();
             let mut i = input(policy, true, true);
             i.evasion_aborted = true;

@@ -14,6 +14,8 @@
 //! | [`TriggerDecision`] | `none`, `warning`, `regulation`, `too_late` |
 //! | [`TimeIssue`] | `none`, `stale`, `jump` |
 //! | [`Side`] | `left`, `right` |
+//! | [`Intervention`] | `none`, `warning`, `braking`, `evading`, `evading_with_braking` |
+//! | [`InterventionPolicy`] | `brake_first`, `warn_first`, `paper` |
 //!
 //! The table of one enum is written once (the `vocabulary!` invocations
 //! below): `as_str` is an exhaustive `match` (a new variant without a word
@@ -33,6 +35,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use crate::aes::TimeIssue;
 use crate::control::ControlMode;
 use crate::path::Side;
+use crate::policy::{Intervention, InterventionPolicy};
 use crate::ranking::RejectReason;
 use crate::state_machine::{AesState, TransitionReason};
 use crate::target::TargetKind;
@@ -255,6 +258,20 @@ vocabulary!(TimeIssue, "time issue" {
 vocabulary!(Side, "side" {
     Left => "left",
     Right => "right",
+});
+
+vocabulary!(Intervention, "intervention" {
+    None => "none",
+    Warning => "warning",
+    Braking => "braking",
+    Evading => "evading",
+    EvadingWithBraking => "evading_with_braking",
+});
+
+vocabulary!(InterventionPolicy, "intervention policy" {
+    BrakeFirst => "brake_first",
+    WarnFirst => "warn_first",
+    Paper => "paper",
 });
 
 #[cfg(test)]

@@ -396,11 +396,35 @@ impl PyStepOutput {
         self.inner.active_path_invalid
     }
 
+    /// The branch of the emergency policy that acted this cycle: "none",
+    /// "warning", "braking" (last-moment or mitigation braking, no
+    /// steering), "evading" or "evading_with_braking" (the path's
+    /// pre-braking).
+    #[getter]
+    fn intervention(&self) -> &'static str {
+        self.inner.intervention.as_str()
+    }
+
+    /// Longitudinal deceleration request, m/s² (≥ 0); `brake_forces_n`
+    /// carry it.
+    #[getter]
+    fn deceleration_request_mps2(&self) -> f64 {
+        self.inner.deceleration_request_mps2
+    }
+
+    /// Whether braking alone (from now) avoids every predicted collision
+    /// (True when there is nothing to avoid).
+    #[getter]
+    fn braking_avoids(&self) -> bool {
+        self.inner.braking_avoids
+    }
+
     fn __repr__(&self) -> String {
         let o = &self.inner;
         format!(
             "StepOutput(state='{}', reason='{}', trigger='{}', ttc_s={}, tte_s={}, \
-             steering_angle_rad={}, yaw_moment_nm={})",
+             steering_angle_rad={}, yaw_moment_nm={}, intervention='{}', \
+             deceleration_request_mps2={})",
             state_name(o.state),
             reason_name(o.reason),
             decision_name(o.trigger),
@@ -408,6 +432,8 @@ impl PyStepOutput {
             float_repr(o.tte_s),
             float_repr(o.steering_angle_rad),
             float_repr(o.yaw_moment_nm),
+            o.intervention.as_str(),
+            float_repr(o.deceleration_request_mps2),
         )
     }
 }
@@ -444,6 +470,7 @@ named_flags!(
     brake_fault,
     steering_fault,
     fatal_fault,
+    driver_brake_override,
 );
 
 #[pymethods]
@@ -499,6 +526,7 @@ impl PyAes {
         steering_fault = false,
         fatal_fault = false,
         mu = 1.0,
+        driver_brake_override = false,
     ))]
     #[allow(clippy::too_many_arguments)]
     fn step(
@@ -517,6 +545,7 @@ impl PyAes {
         #[pyo3(from_py_with = steering_fault)] steering_fault: bool,
         #[pyo3(from_py_with = fatal_fault)] fatal_fault: bool,
         #[pyo3(from_py_with = convert::mu)] mu: f64,
+        #[pyo3(from_py_with = driver_brake_override)] driver_brake_override: bool,
     ) -> PyResult<PyStepOutput> {
         let targets: Box<TargetSet> = target_set("targets", targets)?;
         let drivable = drivable_arg(drivable)?.get();

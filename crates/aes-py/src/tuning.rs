@@ -8,6 +8,7 @@ use std::hash::{Hash, Hasher};
 use std::path::PathBuf;
 
 use aes_core::limits::{LATERAL_ACCEL_TABLE_LEN, MAX_PATHS_PER_SIDE};
+use aes_core::policy::InterventionPolicy;
 use aes_core::{LateralAccelPoint, Tuning};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
@@ -26,6 +27,7 @@ enum Kind {
     Flag(fn(&Tuning) -> bool, fn(&mut Tuning, bool)),
     Table,
     Poles,
+    Policy,
 }
 
 /// One field of [`Tuning`].
@@ -53,7 +55,7 @@ macro_rules! real {
 }
 
 /// Every field of [`Tuning`], in declaration (and TOML) order.
-const FIELDS: [Field; 26] = [
+const FIELDS: [Field; 28] = [
     real!(prebrake_time_s),
     flag!(use_prebraking),
     real!(max_heading_rad),
@@ -89,6 +91,11 @@ const FIELDS: [Field; 26] = [
     },
     real!(brake_split_front),
     real!(combined_brake_share),
+    Field {
+        name: "intervention_policy",
+        kind: Kind::Policy,
+    },
+    real!(brake_margin_s),
 ];
 
 const THRESHOLD_EXPECTED: &str = "a list of (speed_mps, lateral_accel_mps2) pairs";
@@ -198,6 +205,16 @@ impl Field {
                     *slot = real(self.name, pole)?;
                 }
             }
+            Kind::Policy => {
+                const EXPECTED: &str = "one of 'brake_first', 'warn_first', 'paper'";
+                let word = obj
+                    .cast::<PyString>()
+                    .map_err(|_| type_error(self.name, EXPECTED, obj))?;
+                let word = word.to_str()?;
+                tuning.intervention_policy = word
+                    .parse::<InterventionPolicy>()
+                    .map_err(|e| input_error(self.name, &e.to_string(), None))?;
+            }
         }
         Ok(())
     }
@@ -216,6 +233,7 @@ impl Field {
                 PyList::new(py, pairs)?.into_any()
             }
             Kind::Poles => PyTuple::new(py, tuning.controller_poles_per_s)?.into_any(),
+            Kind::Policy => PyString::new(py, tuning.intervention_policy.as_str()).into_any(),
         })
     }
 
@@ -236,6 +254,7 @@ impl Field {
                     hash_bits(p).hash(state);
                 }
             }
+            Kind::Policy => tuning.intervention_policy.hash(state),
         }
     }
 
@@ -263,6 +282,7 @@ impl Field {
                 let [a, b] = tuning.controller_poles_per_s;
                 format!("({}, {})", float_repr(a), float_repr(b))
             }
+            Kind::Policy => format!("'{}'", tuning.intervention_policy.as_str()),
         }
     }
 }
@@ -298,6 +318,8 @@ fn all_fields_are_bound(t: &Tuning) {
         controller_poles_per_s: _,
         brake_split_front: _,
         combined_brake_share: _,
+        intervention_policy: _,
+        brake_margin_s: _,
     } = t;
 }
 
@@ -569,5 +591,20 @@ impl PyTuning {
     #[getter]
     fn combined_brake_share(&self) -> f64 {
         self.inner.combined_brake_share
+    }
+
+    /// Which branch acts while braking alone still avoids: "brake_first"
+    /// (default: brake at the last moment, steer only when braking can no
+    /// longer avoid), "warn_first" (warn instead of braking), "paper" (the
+    /// paper's trigger alone).
+    #[getter]
+    fn intervention_policy(&self) -> &'static str {
+        self.inner.intervention_policy.as_str()
+    }
+
+    /// Decision margin of the last-moment braking, s, in [0, 2].
+    #[getter]
+    fn brake_margin_s(&self) -> f64 {
+        self.inner.brake_margin_s
     }
 }

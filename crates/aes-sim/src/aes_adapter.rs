@@ -279,7 +279,7 @@ impl Controller for AesController {
                 ),
                 (
                     "aes.intervention".into(),
-                    f64::from(out.intervention.code()),
+                    aes_core::math::to_f64(out.intervention.index()),
                 ),
                 (
                     "aes.decel_request_mps2".into(),
