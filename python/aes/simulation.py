@@ -63,6 +63,8 @@ MODES = ("steering", "braking", "combined")
 #: Codes of the ``status.aes.state`` channel.
 STATE_NAMES = {0: "off", 1: "standby", 2: "monitoring", 3: "warning", 4: "in_regulation", 5: "aborted"}
 _IN_REGULATION = 4
+# Words of the `status.aes.intervention` codes (aes_core::policy::Intervention).
+_INTERVENTIONS = ("none", "warning", "braking", "evading", "evading_with_braking")
 
 _FloatArray = NDArray[np.float64]
 
@@ -393,6 +395,24 @@ class SimulationResult:
             else _finite_or_none(min(base["min_target_distance_m"], base["min_obstacle_distance_m"])),
             "aeb_baseline_activation_time_s": None if base is None else _finite_or_none(base["activation_time_s"]),
         }
+        codes = series["status.aes.intervention"] if "status.aes.intervention" in series else None
+        branches: list[str] = []
+        braking_from = None
+        if codes is not None:
+            for j in np.flatnonzero(np.isfinite(codes) & (codes > 0)):
+                word = _INTERVENTIONS[int(codes[j])]
+                if word not in branches:
+                    branches.append(word)
+                if braking_from is None and word == "braking":
+                    braking_from = float(series["time_s"][j])
+        decel = series["status.aes.decel_request_mps2"] if "status.aes.decel_request_mps2" in series else None
+        # The branches of the emergency policy that acted, in order of first
+        # appearance ("warning", "braking", "evading", "evading_with_braking").
+        doc["interventions"] = branches
+        doc["braking_time_s"] = braking_from
+        doc["max_deceleration_request_mps2"] = (
+            None if decel is None or not np.isfinite(decel).any() else float(np.nanmax(decel))
+        )
         return doc
 
     def __repr__(self) -> str:

@@ -44,10 +44,10 @@ use crate::limits::{MAX_FINE_SAMPLES, MAX_PATHS, MAX_PREDICTED_POINTS};
 use crate::math::{abs, clamp, hypot, sin_cos, wrap_angle};
 use crate::path::Path;
 use crate::planner::{plan_paths, PathSet, PlanInput};
-use crate::ranking::{evaluate_paths, PathEvaluation};
 use crate::policy::{
     decide_longitudinal, gate_trigger, BrakingLatch, Intervention, LongitudinalInput,
 };
+use crate::ranking::{evaluate_paths, PathEvaluation};
 use crate::selection::{
     monitor_active_tracked, resample_fine_into, select_path, FinePath, PathValidity,
 };
@@ -755,7 +755,12 @@ impl Aes {
     /// at now): the threat (TTC finite), the threat at the floor speed
     /// max(v, `min_speed_mps`) that holds the braking latch, and the braking
     /// assessment ([`crate::braking`]).
-    fn braking_facts(&self, input: &StepInput, ttc_s: f64, brake_ok: bool) -> (bool, bool, BrakingAssessment) {
+    fn braking_facts(
+        &self,
+        input: &StepInput,
+        ttc_s: f64,
+        brake_ok: bool,
+    ) -> (bool, bool, BrakingAssessment) {
         let threat = ttc_s.is_finite();
         let floor_mps = self.config.tuning.min_speed_mps;
         let threat_at_floor = if input.ego.speed_mps >= floor_mps {

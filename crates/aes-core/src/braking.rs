@@ -281,7 +281,11 @@ pub fn assess_braking(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used, clippy::arithmetic_side_effects, clippy::float_cmp)]
+#[allow(
+    clippy::unwrap_used,
+    clippy::arithmetic_side_effects,
+    clippy::float_cmp
+)]
 mod tests {
     use super::*;
     use crate::math::GRAVITY_MPS2;

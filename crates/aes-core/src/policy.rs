@@ -237,7 +237,10 @@ mod tests {
             assert_eq!(i.as_str().parse::<Intervention>().unwrap(), *i);
             assert_eq!(i.index(), k);
         }
-        assert_eq!(Intervention::EvadingWithBraking.as_str(), "evading_with_braking");
+        assert_eq!(
+            Intervention::EvadingWithBraking.as_str(),
+            "evading_with_braking"
+        );
         for p in InterventionPolicy::VARIANTS {
             assert_eq!(p.as_str().parse::<InterventionPolicy>().unwrap(), *p);
         }
@@ -305,7 +308,11 @@ mod tests {
                 let mut i = input(policy, false, false);
                 i.feasible_path = feasible;
                 let want = policy != InterventionPolicy::Paper || paper_brakes;
-                assert_eq!(decide_longitudinal(&mut latch, &i).braking, want, "{policy} {feasible:?}");
+                assert_eq!(
+                    decide_longitudinal(&mut latch, &i).braking,
+                    want,
+                    "{policy} {feasible:?}"
+                );
             }
         }
     }

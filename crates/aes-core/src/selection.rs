@@ -155,15 +155,7 @@ pub fn monitor_active(
     targets: &TargetSet,
     drivable: &DrivableSpace,
 ) -> PathValidity {
-    monitor_active_tracked(
-        path,
-        start_time_s,
-        vehicle,
-        tuning,
-        targets,
-        drivable,
-        0.0,
-    )
+    monitor_active_tracked(path, start_time_s, vehicle, tuning, targets, drivable, 0.0)
 }
 
 /// The share of `tuning.safety_margin_m` below which the monitoring margin

@@ -7,8 +7,8 @@ use heapless::Vec;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_finite, check_positive, check_range, AesError};
-use crate::policy::InterventionPolicy;
 use crate::limits::{LATERAL_ACCEL_TABLE_LEN, MAX_COARSE_SAMPLES, MAX_PATHS_PER_SIDE};
+use crate::policy::InterventionPolicy;
 
 /// One point of the speed-scheduled lateral-acceleration threshold table.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

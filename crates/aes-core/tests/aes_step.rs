@@ -362,7 +362,11 @@ fn no_feasible_replan_aborts() {
     for o in &r.outputs[abort..threat_ends] {
         assert_eq!(o.yaw_moment_nm, 0.0);
         assert_eq!(o.intervention, Intervention::Braking, "{:?}", o.state);
-        assert!(o.deceleration_request_mps2 > 8.0, "{}", o.deceleration_request_mps2);
+        assert!(
+            o.deceleration_request_mps2 > 8.0,
+            "{}",
+            o.deceleration_request_mps2
+        );
         // Each wheel at most its μ·F_z: with the car still yawing the
         // outer wheels carry more, so the forces need not be symmetric.
         let total: f64 = o.brake_forces_n.iter().sum();
@@ -398,8 +402,12 @@ fn standing_pedestrian_far_ahead_is_braked_for_not_evaded() {
     // Last moment: braking did not start while it could still wait, i.e.
     // not before the gap fell below about stopping distance + margin.
     let t_brake = braking as f64 * 0.01;
-    let gap_at_brake = 45.0 - 0.25 - 20.0 * t_brake - Vehicle::passenger_car().cog_to_front_bumper_m();
-    assert!(gap_at_brake < 32.0 && gap_at_brake > 22.0, "gap {gap_at_brake} at {t_brake}");
+    let gap_at_brake =
+        45.0 - 0.25 - 20.0 * t_brake - Vehicle::passenger_car().cog_to_front_bumper_m();
+    assert!(
+        gap_at_brake < 32.0 && gap_at_brake > 22.0,
+        "gap {gap_at_brake} at {t_brake}"
+    );
     // Held to the end, and the car stops before the pedestrian.
     assert!(r.outputs[braking..]
         .iter()
@@ -428,7 +436,9 @@ fn standing_pedestrian_far_ahead_is_braked_for_not_evaded() {
     let acted = r
         .outputs
         .iter()
-        .position(|o| o.intervention != Intervention::None && o.intervention != Intervention::Warning)
+        .position(|o| {
+            o.intervention != Intervention::None && o.intervention != Intervention::Warning
+        })
         .expect("never acted");
     assert!(!r.outputs[acted].braking_avoids);
     assert!(r.min_clearance_m > 0.0, "clearance {}", r.min_clearance_m);

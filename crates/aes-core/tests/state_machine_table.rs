@@ -847,3 +847,75 @@ fn config_errors_name_the_field() {
     })
     .unwrap();
 }
+
+/// The emergency policy's gate in front of the table (`policy::gate_trigger`,
+/// issue #12): over every state and every combination of the boolean events
+/// and trigger decisions, while braking alone still avoids, the braking-first
+/// policies never enter regulation (the decision becomes a warning, which the
+/// table turns into Warning where it would have regulated); the paper's
+/// policy leaves the table exactly as it was; and when braking cannot avoid,
+/// every policy leaves it as it was.
+#[test]
+fn the_policy_gate_never_starts_an_evasion_while_braking_avoids() {
+    use aes_core::braking::BrakingAssessment;
+    use aes_core::policy::{gate_trigger, InterventionPolicy};
+    let avoids = BrakingAssessment::clear(9.0);
+    let cannot = BrakingAssessment {
+        capability_mps2: 9.0,
+        braked_contact_s: 1.0,
+        delayed_braked_contact_s: 1.0,
+    };
+    let mut gated_to_warning = 0_u32;
+    for state in AesState::ALL {
+        for bits in 0_u32..(1 << 12) {
+            for trigger in [
+                TriggerDecision::None,
+                TriggerDecision::Warning,
+                TriggerDecision::Regulation,
+                TriggerDecision::TooLate,
+            ] {
+                let b = |k: u32| bits & (1 << k) != 0;
+                let base = Events {
+                    enable: b(0),
+                    reset: b(1),
+                    fatal: b(2),
+                    system_error: b(3),
+                    malfunction: b(4),
+                    perception_ok: b(5),
+                    targets_available: b(6),
+                    trigger,
+                    feasible_path: b(7),
+                    active_path_valid: b(8),
+                    replan_feasible: b(9),
+                    manoeuvre_complete: b(10),
+                    driver_override: b(11),
+                };
+                let raw = update(state, &base);
+                for policy in InterventionPolicy::VARIANTS.iter().copied() {
+                    for (assessment, braking_avoids) in [(avoids, true), (cannot, false)] {
+                        let mut e = base;
+                        e.trigger = gate_trigger(policy, &assessment, trigger);
+                        let t = update(state, &e);
+                        let ctx = || format!("{policy} {state:?} {base:?} -> {t:?}");
+                        let held = braking_avoids && policy != InterventionPolicy::Paper;
+                        if held {
+                            assert!(
+                                !(t.start_manoeuvre
+                                    || (state != InRegulation && t.state == InRegulation)),
+                                "{}",
+                                ctx()
+                            );
+                            if raw.start_manoeuvre {
+                                assert_eq!(t.state, Warning, "{}", ctx());
+                                gated_to_warning += 1;
+                            }
+                        } else {
+                            assert_eq!(t, raw, "{}", ctx());
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(gated_to_warning > 0);
+}

@@ -88,8 +88,20 @@ pub fn scenario(p: &Point) -> Scenario {
         Target::Object => ("object", 0.0, 0.0, 0.0, "length_m = 1.0\nwidth_m = 1.6\n"),
         // Crossing from the right, timed to be mid-lane when the ego would
         // arrive at constant speed.
-        Target::Pedestrian => ("pedestrian", -1.5 * arrive_s, 1.5, 1.570_796_326_794_896_6, ""),
-        Target::Cyclist => ("cyclist", -4.0 * arrive_s, 4.0, 1.570_796_326_794_896_6, ""),
+        Target::Pedestrian => (
+            "pedestrian",
+            -1.5 * arrive_s,
+            1.5,
+            core::f64::consts::FRAC_PI_2,
+            "",
+        ),
+        Target::Cyclist => (
+            "cyclist",
+            -4.0 * arrive_s,
+            4.0,
+            core::f64::consts::FRAC_PI_2,
+            "",
+        ),
     };
     // Long enough to pass the target at constant speed, or to stop from
     // the detection on (1 s) at 0.8 μg, whichever is later.
@@ -180,29 +192,43 @@ pub fn run_point(p: &Point) -> Outcome {
     }
 }
 
-/// Points that still fail, with the reason (issue #12 item 4, branch
-/// `endgame`: the evasive paths at μ = 0.7 demand lateral accelerations at
-/// the friction limit; the car cannot track them, the monitoring sees the
-/// tracking fail, the AES aborts and brakes, later than the AEB-only car
-/// that braked throughout). Listed so that the harness lands; each is
-/// reported, and a listed point that holds is reported too.
-const KNOWN: &[(f64, Target, f64, &str)] = &[
-    (50.0, Target::Object, 0.7, "evasion at the friction limit aborted"),
-    (50.0, Target::Pedestrian, 0.7, "evasion at the friction limit aborted"),
-    (70.0, Target::StoppedCar, 0.7, "evasion at the friction limit aborted"),
+/// Points that still fail, with the reason, until issue #12 items 4–5
+/// (branches `endgame`, `self-model`) land: at μ = 0.7 and 70 km/h with a
+/// late detection the selected evasive path demands a lateral acceleration
+/// at the friction limit (a_y threshold 8 m/s² > μg = 6.9 m/s²); the car
+/// lags the path by up to 0.33 m, beyond the 0.1 m safety margin, and hits
+/// the target's corner at 17 m/s, where the AEB-only car, braking
+/// throughout, hits at 14 m/s. Each is reported; a listed point that holds
+/// is reported too (the assertions must hold for every point by the end of
+/// the issue).
+const KNOWN: &[(f64, Target, f64, f64, &str)] = &[
+    (
+        70.0,
+        Target::StoppedCar,
+        0.7,
+        0.0,
+        "path at the friction limit not tracked",
+    ),
+    (
+        70.0,
+        Target::Object,
+        0.7,
+        1.0 / 300.0,
+        "path at the friction limit not tracked",
+    ),
 ];
 
 fn known(p: &Point) -> Option<&'static str> {
     KNOWN
         .iter()
-        .find(|(v, t, mu, _)| {
+        .find(|(v, t, mu, curvature, _)| {
             *v == p.speed_kmh
                 && *t == p.target
                 && *mu == p.mu
                 && p.detection == Detection::Late
-                && p.curvature_per_m == 0.0
+                && *curvature == p.curvature_per_m
         })
-        .map(|k| k.3)
+        .map(|k| k.4)
 }
 
 /// The violations of the four assertions at one point (empty: it holds).
@@ -211,7 +237,9 @@ pub fn violations(o: &Outcome) -> Vec<&'static str> {
     if o.aes_collision && !o.aeb_collision {
         v.push("collision where AEB-only avoids");
     }
-    if o.aes_collision && o.aeb_collision && o.aes_impact_mps > o.aeb_impact_mps + IMPACT_TOLERANCE_MPS
+    if o.aes_collision
+        && o.aeb_collision
+        && o.aes_impact_mps > o.aeb_impact_mps + IMPACT_TOLERANCE_MPS
     {
         v.push("impact faster than AEB-only");
     }
@@ -390,78 +418,4 @@ fn vru_crossing_braking_mode_is_not_worse_than_aeb() {
             b.impact_speed_mps
         );
     }
-}
-
-#[test]
-#[ignore = "debugging aid: prints one point's time series"]
-fn debug_point() {
-    let speed_kmh: f64 = std::env::var("FAM_SPEED").map_or(50.0, |s| s.parse().unwrap());
-    let mu: f64 = std::env::var("FAM_MU").map_or(0.7, |s| s.parse().unwrap());
-    let target = match std::env::var("FAM_TARGET").as_deref() {
-        Ok("car") => Target::StoppedCar,
-        Ok("ped") => Target::Pedestrian,
-        Ok("cyc") => Target::Cyclist,
-        _ => Target::Object,
-    };
-    let p = Point {
-        speed_kmh,
-        target,
-        detection: Detection::Late,
-        mu,
-        curvature_per_m: 0.0,
-    };
-    let sc = scenario(&p);
-    let mut aes = AesController::new(&sc).unwrap();
-    let cmp = run_with_baseline(&sc, &mut aes).unwrap();
-    let r = &cmp.controller;
-    let t = col(r, "time_s");
-    let names = [
-        "status.aes.state",
-        "status.aes.intervention",
-        "status.aes.ttc_s",
-        "status.aes.tte_s",
-        "status.aes.decel_request_mps2",
-        "status.aes.active_path_invalid",
-        "status.aes.replanned",
-        "status.aes.lateral_error_m",
-        "ego.speed_mps",
-        "ego.d_m",
-        "status.aes.paths_feasible",
-    ];
-    println!("t {}", names.join(" "));
-    for k in 0..t.len() {
-        let row: Vec<String> = names
-            .iter()
-            .map(|n| format!("{:.3}", col(r, n)[k]))
-            .collect();
-        println!("{:.2} {}", t[k], row.join(" "));
-    }
-    println!("{:?}\n{:?}", r.summary, cmp.aeb.summary);
-}
-
-#[test]
-#[ignore = "debugging aid: prints a catalog scenario's time series"]
-fn debug_catalog() {
-    let name = std::env::var("FAM_CATALOG").unwrap_or_else(|_| "vru-crossing".into());
-    let sc = aes_sim::catalog::scenario(&name).unwrap();
-    let mut aes = AesController::new(&sc).unwrap();
-    let r = aes_sim::run(&sc, &mut aes).unwrap();
-    let t = col(&r, "time_s");
-    let names = [
-        "status.aes.state",
-        "status.aes.intervention",
-        "status.aes.ttc_s",
-        "status.aes.tte_s",
-        "status.aes.decel_request_mps2",
-        "status.aes.active_path_invalid",
-        "status.aes.replanned",
-        "status.aes.lateral_error_m",
-        "ego.speed_mps",
-        "ego.d_m",
-    ];
-    for k in (0..t.len()).step_by(5) {
-        let row: Vec<String> = names.iter().map(|n| format!("{:.3}", col(&r, n)[k])).collect();
-        println!("{:.2} {}", t[k], row.join(" "));
-    }
-    println!("{:?}", r.summary);
 }

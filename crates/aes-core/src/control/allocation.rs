@@ -300,7 +300,10 @@ mod tests {
         // the deceleration kept where the headroom allows.
         for m_z in [-3000.0, -500.0, 800.0, 4000.0] {
             let a = allocate_deceleration_and_yaw_moment(&v, &t, 3.0, m_z, lim);
-            assert!((a.achieved_yaw_moment_nm - m_z).abs() < 1e-6, "{m_z}: {a:?}");
+            assert!(
+                (a.achieved_yaw_moment_nm - m_z).abs() < 1e-6,
+                "{m_z}: {a:?}"
+            );
             for i in 0..4 {
                 assert!(a.forces_n[i] >= 0.0 && a.forces_n[i] <= lim[i] + 1e-9);
             }
