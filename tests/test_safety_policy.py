@@ -27,7 +27,7 @@ def family_scenario(speed_kmh: float, target: str, mu: float, late: bool) -> aes
     s_target = 2.0 + gap + v
     arrive = (s_target - 2.0) / v
     if target == "car":
-        kind, d, speed, heading = "car", 0.0, 0.0, 0.0
+        kind, d, speed, heading = "vehicle", 0.0, 0.0, 0.0
     else:
         kind, d, speed, heading = "pedestrian", -1.5 * arrive, 1.5, math.pi / 2
     duration = min(max(arrive + 2.0, 1.5 + v / (0.8 * mu * G)), arrive + 4.0)

@@ -84,8 +84,8 @@ pub fn scenario(p: &Point) -> Scenario {
     let s_target = 2.0 + gap + v * 1.0;
     let arrive_s = (s_target - 2.0) / v;
     let (kind, d, speed, heading, size) = match p.target {
-        Target::StoppedCar => ("car", 0.0, 0.0, 0.0, ""),
-        Target::Object => ("object", 0.0, 0.0, 0.0, "length_m = 1.0\nwidth_m = 1.6\n"),
+        Target::StoppedCar => ("vehicle", 0.0, 0.0, 0.0, ""),
+        Target::Object => ("static", 0.0, 0.0, 0.0, "length_m = 1.0\nwidth_m = 1.6\n"),
         // Crossing from the right, timed to be mid-lane when the ego would
         // arrive at constant speed.
         Target::Pedestrian => (
