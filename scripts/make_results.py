@@ -15,6 +15,7 @@ come from. Takes about half a minute.
 from __future__ import annotations
 
 import argparse
+import math
 import re
 import subprocess
 import sys
@@ -114,6 +115,62 @@ def outcome(m: dict[str, Any]) -> str:
     if m["collision"]:
         return f"**collision** with the {m['collision_with']} at {fmt(m['impact_speed_mps'], 2)} m/s"
     return f"no collision, closest {fmt(m['min_distance_m'])} m"
+
+
+# The families of `crates/aes-sim/tests/safety_families.rs` (issue #12),
+# built the same way: the AES system and the AEB-only car in the same run.
+FAMILY_KINDS = {
+    "stopped car": ("vehicle", 0.0, 0.0, ""),
+    "object": ("static", 0.0, 0.0, "length_m = 1.0\nwidth_m = 1.6\n"),
+    "pedestrian": ("pedestrian", 1.5, math.pi / 2, ""),
+    "cyclist": ("cyclist", 4.0, math.pi / 2, ""),
+}
+
+
+def family_scenario(speed_kmh: float, target: str, late: bool, mu: float, curvature: float) -> aes.Scenario:
+    v = speed_kmh / 3.6
+    stop = v * v / (2.0 * 0.9 * mu * 9.81)
+    gap = max(0.6 * stop, 12.0) if late else min(1.5 * stop + 10.0, 95.0)
+    s_target = 2.0 + gap + v
+    arrive = (s_target - 2.0) / v
+    kind, speed, heading, size = FAMILY_KINDS[target]
+    d = -speed * arrive
+    duration = min(max(arrive + 2.0, 1.5 + v / (0.8 * mu * 9.81)), arrive + 4.0)
+    car = aes.Vehicle.passenger_car()
+    sw = car.steering_ratio * (car.wheelbase_m + car.understeer_gradient_rad_per_mps2 * v * v) * curvature
+    text = (
+        f'name = "family"\nduration_s = {duration}\ncontrol_mode = "combined"\n\n'
+        f"[road]\nleft_edge_m = 5.25\nright_edge_m = -1.75\nlane_width_m = 3.5\n"
+        f"curvature_per_m = {curvature}\nfriction_coefficient = {mu}\n\n"
+        f'[ego]\nspeed_mps = {v}\ns_m = 0.0\nvehicle = "passenger_car"\n\n'
+        f"[driver]\nsteering_wheel_angle_rad = {sw}\n\n"
+        f"[sensor]\nrange_m = 100.0\nfield_of_view_rad = 2.5\n\n"
+        f'[[targets]]\nlabel = "target"\nkind = "{kind}"\ns_m = {s_target}\nd_m = {d}\n'
+        f"heading_rad = {heading}\nspeed_mps = {speed}\n{size}hidden_until = {{ ego_gap_m = {gap} }}\n"
+    )
+    return aes.Scenario.from_toml_str(text, file="family.toml")
+
+
+def family_points() -> list[tuple[float, str, bool, float, float]]:
+    pts = []
+    for v in (30.0, 50.0, 70.0, 100.0):
+        for t in ("stopped car", "object"):
+            for late in (False, True):
+                for mu in (0.3, 0.7, 1.2):
+                    pts.append((v, t, late, mu, 0.0))
+    for v in (50.0, 70.0, 100.0):
+        for late in (False, True):
+            for mu in (0.7, 1.2):
+                pts.append((v, "object", late, mu, 1.0 / 300.0))
+    for v in (30.0, 50.0, 70.0):
+        for t in ("pedestrian", "cyclist"):
+            for late in (False, True):
+                for mu in (0.3, 0.7, 1.2):
+                    pts.append((v, t, late, mu, 0.0))
+    for t in ("pedestrian", "cyclist"):
+        for late in (False, True):
+            pts.append((50.0, t, late, 1.2, 1.0 / 300.0))
+    return pts
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -585,6 +642,50 @@ def main(argv: list[str] | None = None) -> int:
             f"| `{name}` | {x['mode']} | {outcome(x)} | {fmt(x['activation_time_s'], 2)} | {fmt(x['trigger_ttc_s'])} | {x['replans']} | "
             f"{fmt(x['max_lateral_error_m'])} | {fmt(x['lateral_offset_at_1s_m'])} | {aeb_text(x)} |"
         )
+    w("")
+    w("## 6. Safety families: the AES system against the AEB-only car (#12)")
+    w("")
+    w(
+        "The families of `crates/aes-sim/tests/safety_families.rs`, run here again through the Python package: "
+        "ego speed, target (a stopped car and a 1 x 1.6 m object in the lane; a pedestrian at 1.5 m/s and a cyclist "
+        "at 4 m/s crossing from the right, timed to be mid-lane on arrival), detection early (95 m, or 1.5 "
+        "stopping distances + 10 m) or late (0.6 stopping distances, at least 12 m), friction and curvature. "
+        "Each point is run with the AES (default policy `brake_first`, docs/paper-notes.md, \"The emergency "
+        "policy\") and with the AEB-only baseline in the same scenario. Branch: the policy branches that acted."
+    )
+    w("")
+    w("| km/h | target | detection | μ | curvature [1/m] | AES | AEB only | branches |")
+    w("|---|---|---|---|---|---|---|---|")
+    fam = {"points": 0, "aes_hits": 0, "aeb_hits": 0, "aes_worse": 0, "aes_lower": 0, "steered_where_aeb_stops": 0}
+
+    def hit(c: bool, v: float | None) -> str:
+        return f"hit at {v:.2f} m/s" if c else "avoids"
+
+    for v, t, late, mu, curvature in family_points():
+        x = aes.simulate(family_scenario(v, t, late, mu, curvature)).metrics()
+        c, b = x["collision"], x["aeb_baseline_collision"]
+        iv, ib = x["impact_speed_mps"], x["aeb_baseline_impact_speed_mps"]
+        fam["points"] += 1
+        fam["aes_hits"] += int(c)
+        fam["aeb_hits"] += int(bool(b))
+        steered = any(s.startswith("evading") for s in x["interventions"])
+        if c and (not b or (iv or 0.0) > (ib or 0.0) + 0.05):
+            fam["aes_worse"] += 1
+        if c and b and (iv or 0.0) < (ib or 0.0):
+            fam["aes_lower"] += 1
+        if steered and not b:
+            fam["steered_where_aeb_stops"] += 1
+        w(
+            f"| {v:g} | {t} | {'late' if late else 'early'} | {mu:g} | {curvature:.4f} | {hit(c, iv)} | "
+            f"{hit(bool(b), ib)} | {', '.join(x['interventions']) or '-'} |"
+        )
+    w("")
+    w(
+        f"{fam['points']} points: the AEB-only car hits in {fam['aeb_hits']}, the AES in {fam['aes_hits']} "
+        f"(at a lower impact speed in {fam['aes_lower']}); the AES ends worse than the AEB-only car in "
+        f"{fam['aes_worse']} (the known points of the Rust harness: the friction-limit tracking of issue #12 "
+        f"item 4); it steers where the AEB-only car stops in {fam['steered_where_aeb_stops']}."
+    )
     w("")
     (out / "results.md").write_text("\n".join(L) + "\n", encoding="utf-8")
     print(f"wrote {out / 'results.md'} and {len(list(img.glob('*.png')))} figures in {img}")

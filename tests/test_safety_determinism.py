@@ -72,7 +72,9 @@ def hash_output(h: Fnv, out: aes.StepOutput) -> None:
 
 def run_scenario(steps: int) -> tuple[int, int]:
     """(hash, regulating cycles), as `scenario::run` in Rust."""
-    system = aes.Aes(aes.Vehicle.passenger_car(), aes.Tuning.standard())
+    # The paper's policy, as `scenario::tuning()` (the default would brake
+    # for the standing pedestrian instead of evading it).
+    system = aes.Aes(aes.Vehicle.passenger_car(), aes.Tuning(intervention_policy="paper"))
     h = Fnv()
     regulating = 0
     x, y, psi, v, r, ax = 0.0, 0.0, 0.0, 20.0, 0.0, 0.0

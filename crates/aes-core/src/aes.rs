@@ -18,8 +18,19 @@
 //!    against the current targets (carried into the path's frame through the
 //!    odometry); when it is no longer valid, **replanning** plans a new set
 //!    from the current state (§IV-B "Replanning concept").
-//! 5. **State control** (§IV-F) with the events of 1–4 and the faults.
-//! 6. **Motion control** (§IV-G) along the fine resampling of the active path.
+//! 5. **State control** (§IV-F) with the events of 1–4 and the faults; the
+//!    trigger it sees is held at Warning while braking alone still avoids
+//!    ([`crate::policy::gate_trigger`], the braked-path assessment of
+//!    [`crate::braking`], every cycle with a fresh world).
+//! 6. **The braking branch** ([`crate::policy::decide_longitudinal`]): the
+//!    last-moment braking, the mitigation braking when braking cannot avoid
+//!    and no evasion runs (before the trigger, without a feasible path,
+//!    after an abort), released by the driver's brake override;
+//!    [`StepOutput::deceleration_request_mps2`] and the brake forces carry
+//!    it, [`StepOutput::intervention`] names the branch.
+//! 7. **Motion control** (§IV-G) along the fine resampling of the active
+//!    path, with the path's pre-braking (scenarios 1–3) allocated together
+//!    with the yaw moment.
 //!
 //! The step never allocates, never panics and is bounded: every loop runs
 //! over a fixed-capacity collection. Invalid per-cycle inputs never reach

@@ -24,13 +24,13 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use aes_core::aes::{Aes, AesConfig};
-use aes_core::{Tuning, Vehicle};
+use aes_core::Vehicle;
 
 fn fresh() -> Box<Aes> {
     Box::new(
         Aes::new(AesConfig::standard(
             Vehicle::passenger_car(),
-            Tuning::standard(),
+            scenario::tuning(),
         ))
         .unwrap(),
     )

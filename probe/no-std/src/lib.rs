@@ -66,7 +66,7 @@ pub extern "C" fn aes_probe_aes_size() -> usize {
 pub extern "C" fn aes_probe_scenario_hash(steps: u32, regulating_cycles: Option<&mut u32>) -> u64 {
     let Ok(mut aes) = Aes::new(AesConfig::standard(
         Vehicle::passenger_car(),
-        Tuning::standard(),
+        scenario::tuning(),
     )) else {
         return 0;
     };

@@ -24,6 +24,7 @@ use aes_core::control::ControlMode;
 use aes_core::drivable::DrivableSpace;
 use aes_core::state_machine::AesState;
 use aes_core::target::{Target, TargetKind, TargetSet};
+use aes_core::Tuning;
 
 /// FNV-1a 64-bit offset basis.
 pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
@@ -110,8 +111,19 @@ struct Walker {
     vy_mps: f64,
 }
 
+/// The tuning of the scenario: [`Tuning::standard`] with the paper's
+/// policy (`intervention_policy = paper`), so that the standing pedestrian,
+/// which the default policy would simply brake for, is warned of and
+/// evaded (the determinism check wants the manoeuvre's code paths).
+#[must_use]
+pub fn tuning() -> Tuning {
+    let mut t = Tuning::standard();
+    t.intervention_policy = aes_core::policy::InterventionPolicy::Paper;
+    t
+}
+
 /// Runs `steps` cycles on `aes` (freshly built with
-/// `AesConfig::standard(Vehicle::passenger_car(), Tuning::standard())`).
+/// `AesConfig::standard(Vehicle::passenger_car(), scenario::tuning())`).
 /// Returns `None` if an input could not be built (never for this scenario).
 pub fn run(aes: &mut Aes, steps: u32) -> Option<Summary> {
     let mut h = Fnv(FNV_OFFSET);
