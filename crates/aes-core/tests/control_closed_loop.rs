@@ -29,6 +29,8 @@ use aes_core::control::{
 };
 use aes_core::path::PathSample;
 use aes_core::{Tuning, Vehicle};
+use aes_testkit::paths::LaneChange;
+use aes_testkit::strategies::control_mode;
 use nalgebra::{Complex, Matrix2, Matrix4};
 use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -445,20 +447,14 @@ fn lane_change(speed_mps: f64, offset_m: f64, duration_s: f64, dt_s: f64) -> Vec
     let (lead, tail) = (0.5, 2.5);
     let u = speed_mps;
     let t_total = lead + duration_s + tail;
-    let kappa_m = 2.0 * core::f64::consts::PI * offset_m / (u * u * duration_s * duration_s);
-    let w = 2.0 * core::f64::consts::PI / duration_s;
-    let kappa = |t: f64| {
-        let tau = t - lead;
-        if tau > 0.0 && tau < duration_s {
-            kappa_m * (w * tau).sin()
-        } else {
-            0.0
-        }
+    let lane_change = LaneChange {
+        speed_mps: u,
+        offset_m,
+        duration_s,
+        lead_s: lead,
     };
-    let heading = |t: f64| {
-        let tau = (t - lead).clamp(0.0, duration_s);
-        u * kappa_m / w * (1.0 - (w * tau).cos())
-    };
+    let kappa = |t: f64| lane_change.curvature_per_m(t);
+    let heading = |t: f64| lane_change.heading_rad(t);
     let n = (t_total / dt_s).round() as usize;
     let sub = 50;
     let h = dt_s / f64::from(sub);
@@ -818,7 +814,8 @@ fn steering_is_angle_and_rate_limited() {
     // measured angle: then the actuator never exceeds its rate R, and the
     // command never exceeds the angle limit.
     let v = Vehicle::passenger_car();
-    let ctrl = MotionController::try_new(&v, &Tuning::standard()).unwrap();
+    let tuning = Tuning::standard();
+    let ctrl = MotionController::try_new(&v, &tuning).unwrap();
     let path = lane_change(20.0, 0.0, 3.0, 0.01);
     let mut input = base_input(&path);
     input.mode = ControlMode::Steering;
@@ -847,7 +844,8 @@ fn steering_is_angle_and_rate_limited() {
 #[test]
 fn faulty_actuators_get_zero_commands_and_the_other_takes_over() {
     let v = Vehicle::passenger_car();
-    let ctrl = MotionController::try_new(&v, &Tuning::standard()).unwrap();
+    let tuning = Tuning::standard();
+    let ctrl = MotionController::try_new(&v, &tuning).unwrap();
     let path = lane_change(20.0, 0.0, 3.0, 0.01);
     let mut input = base_input(&path);
     input.driver_steering_angle_rad = 0.02;
@@ -877,7 +875,8 @@ fn faulty_actuators_get_zero_commands_and_the_other_takes_over() {
 #[test]
 fn invalid_inputs_hold_the_steering_and_release_the_brakes() {
     let v = Vehicle::passenger_car();
-    let ctrl = MotionController::try_new(&v, &Tuning::standard()).unwrap();
+    let tuning = Tuning::standard();
+    let ctrl = MotionController::try_new(&v, &tuning).unwrap();
     let path = lane_change(20.0, 0.0, 3.0, 0.01);
     let mut state = ControllerState::new();
     let good = ctrl.step(&mut state, &base_input(&path));
@@ -911,7 +910,8 @@ fn same_inputs_give_the_same_bits() {
 #[test]
 fn step_does_not_allocate() {
     let v = Vehicle::passenger_car();
-    let ctrl = MotionController::try_new(&v, &Tuning::standard()).unwrap();
+    let tuning = Tuning::standard();
+    let ctrl = MotionController::try_new(&v, &tuning).unwrap();
     let path = lane_change(20.0, 3.5, 3.0, 0.01);
     let mut state = ControllerState::new();
     // The counter is live: an allocation is seen.
@@ -930,14 +930,6 @@ fn step_does_not_allocate() {
     }
 }
 
-fn any_mode() -> impl Strategy<Value = ControlMode> {
-    prop_oneof![
-        Just(ControlMode::Steering),
-        Just(ControlMode::Braking),
-        Just(ControlMode::Combined)
-    ]
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(512))]
     #[test]
@@ -946,14 +938,15 @@ proptest! {
             4 => -50.0f64..50.0,
             1 => prop::num::f64::ANY,
         ]),
-        mode in any_mode(),
+        mode in control_mode(),
         ok in (any::<bool>(), any::<bool>()),
         corrupt in 0usize..400,
         corrupt_value in prop::num::f64::ANY,
         steps in 1usize..4,
     ) {
         let v = Vehicle::passenger_car();
-        let ctrl = MotionController::try_new(&v, &Tuning::standard()).unwrap();
+        let tuning = Tuning::standard();
+        let ctrl = MotionController::try_new(&v, &tuning).unwrap();
         let mut path = lane_change(20.0, 3.5, 3.0, 0.01);
         if corrupt < path.len() {
             path[corrupt].y_m = corrupt_value;
@@ -1034,7 +1027,8 @@ fn mismatch(mut got: Vec<Complex<f64>>, want: &[Complex<f64>]) -> f64 {
 /// δ̇ = (δ_c − δ)/τ, with the Jacobian of `MotionController::step`'s
 /// (δ_c, M_z) with respect to x found by central differences.
 fn probed_closed_loop(v: &Vehicle, u: f64, mode: ControlMode) -> nalgebra::SMatrix<f64, 5, 5> {
-    let ctrl = MotionController::try_new(v, &Tuning::standard()).unwrap();
+    let tuning = Tuning::standard();
+    let ctrl = MotionController::try_new(v, &tuning).unwrap();
     let path = lane_change(u, 0.0, 3.0, 0.01);
     let command = |x: &[f64; 5]| {
         let mut input = base_input(&path);
