@@ -340,7 +340,12 @@ def test_toml_keys_cover_every_attribute(vehicle, tuning, tmp_path):
         assert toml_keys(file.read_text()) == set(obj.to_dict())
         for key in obj.to_dict():
             assert hasattr(obj, key)
-            assert not math.isnan(float(np.sum(np.asarray(getattr(obj, key), dtype=float))))
+            value = getattr(obj, key)
+            if isinstance(value, str):
+                # A word (Tuning.intervention_policy): one of its names.
+                assert value in ("brake_first", "warn_first", "paper")
+                continue
+            assert not math.isnan(float(np.sum(np.asarray(value, dtype=float))))
 
 
 def test_tuning_accepts_numpy_arrays_and_refuses_endless_iterables(tuning):

@@ -38,7 +38,9 @@ import aes
 DT = 0.01
 TAU_S = 0.1  # steering actuator lag the controller compensates (control::controller)
 VEHICLE = aes.Vehicle.passenger_car()
-TUNING = aes.Tuning.standard()
+# The paper's policy: the loop tests the evasion (the default would brake
+# for the standing pedestrian instead).
+TUNING = aes.Tuning(intervention_policy="paper")
 EGO_FIELDS = ["x_m", "y_m", "heading_rad", "speed_mps", "yaw_rate_radps", "accel_x_mps2", "accel_y_mps2", "lateral_velocity_mps"]
 FLAGS = ["perception_ok", "brake_fault", "steering_fault", "driver_override", "enable", "fatal_fault", "reset"]
 HOSTILE = [math.nan, math.inf, -math.inf, 0.0, -0.0, 1.7976931348623157e308, -1.7976931348623157e308, 5e-324, -5e-324, 2.2250738585072014e-308, 1e300, -1e300, 1e15, -1.0]

@@ -156,7 +156,9 @@ class Run:
 
 def run(walker, duration_s, *, change=None, system=None, mode="combined", flags=None, on_step=None) -> Run:
     vehicle = aes.Vehicle.passenger_car()
-    system = system or aes.Aes(vehicle, aes.Tuning.standard(), mode=mode, cycle_dt_s=DT)
+    # The paper's policy: these scenes test the evasion (a pedestrian the
+    # default policy would simply brake for).
+    system = system or aes.Aes(vehicle, aes.Tuning(intervention_policy="paper"), mode=mode, cycle_dt_s=DT)
     plant = Plant(vehicle)
     w = Walker(**vars(walker))
     r = Run(system)

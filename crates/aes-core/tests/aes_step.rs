@@ -291,11 +291,12 @@ fn no_feasible_replan_aborts() {
             "{}",
             o.deceleration_request_mps2
         );
-        // Each wheel at most its μ·F_z: with the car still yawing the
-        // outer wheels carry more, so the forces need not be symmetric.
+        // Each axle's wheels at the lower of their μ·F_z (the braking
+        // branch never yaws the car): with the car still turning after the
+        // abort the inner wheels carry less, so the total is below m·a.
         let total: f64 = o.brake_forces_n.iter().sum();
         let m = Vehicle::passenger_car().mass_kg;
-        assert!(total > 0.6 * m * o.deceleration_request_mps2, "{total}");
+        assert!(total > 0.4 * m * o.deceleration_request_mps2, "{total}");
     }
 }
 

@@ -192,7 +192,11 @@ fn a_time_jump_beyond_the_gap_aborts_the_manoeuvre_and_a_smaller_one_does_not() 
     let out = sim.step_with(|c| c.time_s = last + gap_s + 0.001);
     assert_eq!(out.time_issue, TimeIssue::Jump);
     assert_eq!((out.state, out.reason), (AesState::Aborted, R::Malfunction));
-    assert_eq!(out.brake_forces_n, [0.0; 4]);
+    // The abort is followed by braking (the pedestrian is still ahead):
+    // symmetric mitigation braking, no yaw moment (issue #12).
+    assert_eq!(out.intervention, aes_core::policy::Intervention::Braking);
+    assert_eq!(out.yaw_moment_nm, 0.0);
+    assert!(out.deceleration_request_mps2 > 0.0);
     // The jump re-synchronised the reference: the next regular cycle is fine.
     let out = sim.step_with(|c| c.time_s = last + gap_s + 0.011);
     assert_eq!(out.time_issue, TimeIssue::None);
@@ -441,7 +445,13 @@ fn the_configured_actuator_faulty_means_no_regulation_and_an_abort() {
             (AesState::Aborted, R::Malfunction),
             "{mode:?}"
         );
-        assert_eq!(out.brake_forces_n, [0.0; 4]);
+        if fault_steering {
+            // The brakes still work: the abort is followed by braking.
+            assert_eq!(out.intervention, aes_core::policy::Intervention::Braking);
+            assert_eq!(out.yaw_moment_nm, 0.0);
+        } else {
+            assert_eq!(out.brake_forces_n, [0.0; 4]);
+        }
         assert_eq!(out.active_mode, None);
     }
 }

@@ -92,7 +92,10 @@ impl Sim {
     pub fn new(mode: ControlMode, walkers: Vec<Walker>) -> Self {
         let config = AesConfig {
             mode,
-            ..AesConfig::standard(Vehicle::passenger_car(), Tuning::standard())
+            // The paper's policy: these scenes (a pedestrian standing 45 m
+            // ahead at 20 m/s) test the evasion, which the default policy
+            // would replace by braking (`crate::determinism::tuning`).
+            ..AesConfig::standard(Vehicle::passenger_car(), crate::determinism::tuning())
         };
         let aes =
             Aes::new(config.clone()).unwrap_or_else(|e| panic!("the presets are refused: {e:?}"));

@@ -35,6 +35,7 @@ use aes_core::control::allocation::yaw_moment_of_forces_nm;
 use aes_core::control::controller::STEERING_ACTUATOR_TIME_CONSTANT_S;
 use aes_core::control::{wheel_force_limits_n, ControlMode};
 use aes_core::limits::MAX_PATHS;
+use aes_core::policy::Intervention;
 use aes_core::state_machine::AesState;
 use aes_core::trigger::TriggerDecision;
 use std::format;
@@ -201,10 +202,21 @@ pub fn check_step(
         }
     }
 
-    // Nothing commanded when the AES must not act.
+    // Nothing commanded when the AES must not act: outside regulation the
+    // brakes act only as the emergency policy's braking branch (a
+    // deceleration request, no yaw moment; never against the driver's brake
+    // override, never switched off or after a fatal fault).
     if !regulating {
-        if any_brake || out.yaw_moment_nm != 0.0 {
-            return Err(format!("brakes applied in {:?}", out.state));
+        let braking_branch = out.intervention == Intervention::Braking
+            && out.deceleration_request_mps2 > 0.0
+            && !input.driver_brake_override
+            && input.enable
+            && !input.faults.fatal;
+        if (any_brake && !braking_branch) || out.yaw_moment_nm != 0.0 {
+            return Err(format!(
+                "brakes applied in {:?} ({:?})",
+                out.state, out.intervention
+            ));
         }
         if out.active_mode.is_some() || out.manoeuvre_time_s.is_some() {
             return Err(format!(

@@ -109,14 +109,17 @@ impl Aes {
         }
     }
 
-    /// Wheel limits at the deceleration `decel_mps2` itself (the load
-    /// transfer of the braking capability's fixed point), not at the
-    /// measured a_x, which lags the request by the brake build-up.
-    fn brake_limits_at(&self, input: &StepInput, health: &Health, decel_mps2: f64) -> [f64; 4] {
+    /// Wheel limits μ·F_z at the measured accelerations (the limits the
+    /// controller and the step's invariants use; the front wheels gain
+    /// their share of the deceleration's load transfer as the measured a_x
+    /// builds up, so the first cycles of a braking request realise a little
+    /// less than a_b: the prediction's derating covers it,
+    /// [`crate::braking::PREDICTED_DECELERATION_FACTOR`]).
+    fn brake_limits(&self, input: &StepInput, health: &Health) -> [f64; 4] {
         wheel_force_limits_n(
             &self.config.vehicle,
             input.mu,
-            -decel_mps2,
+            input.ego.accel_x_mps2,
             input.ego.accel_y_mps2,
             health.brake_ok,
         )
@@ -149,7 +152,7 @@ impl Aes {
                 &self.config.tuning,
                 decel,
                 commanded_yaw_moment_nm,
-                self.brake_limits_at(input, health, decel),
+                self.brake_limits(input, health),
             );
             out.brake_forces_n = alloc.forces_n;
             out.yaw_moment_nm = alloc.achieved_yaw_moment_nm;
@@ -195,12 +198,17 @@ impl Aes {
         if decision.braking {
             let decel = decision.deceleration_mps2;
             out.deceleration_request_mps2 = decel;
+            // Both wheels of an axle at the lower of their limits: the
+            // braking branch never yaws the car (a turning car's lateral
+            // load transfer would otherwise clip the inner wheels only).
+            let [fl, fr, rl, rr] = self.brake_limits(input, health);
+            let (front, rear) = (fl.min(fr), rl.min(rr));
             out.brake_forces_n = allocate_deceleration_and_yaw_moment(
                 &self.config.vehicle,
                 &self.config.tuning,
                 decel,
                 0.0,
-                self.brake_limits_at(input, health, decel),
+                [front, front, rear, rear],
             )
             .forces_n;
             out.yaw_moment_nm = 0.0;
