@@ -147,7 +147,15 @@ def check(out: aes.StepOutput, kw: dict, mode: str, previous_state: str) -> None
         expected = measured if math.isfinite(measured) and abs(measured) <= 1.5 else 0.0
         assert out.steering_angle_rad == expected, (out.state, out.steering_angle_rad, measured)
     if not regulating:
-        assert np.all(forces == 0.0) and out.yaw_moment_nm == 0.0
+        # Outside regulation the brakes act only as the emergency policy's
+        # braking branch: a deceleration request, symmetric forces, never
+        # against the driver's brake override or with a faulty brake.
+        if out.intervention == "braking":
+            assert out.deceleration_request_mps2 > 0.0 and fl == fr and rl == rr
+            assert not kw.get("brake_fault", False) and not kw.get("driver_brake_override", False)
+        else:
+            assert np.all(forces == 0.0)
+        assert out.yaw_moment_nm == 0.0
         assert out.active_mode is None and out.manoeuvre_time_s is None
         assert not out.started and not out.replanned
     else:
@@ -273,7 +281,8 @@ def test_a_time_jump_aborts_the_manoeuvre_as_a_malfunction():
     kw["time_s"] += 0.5
     out = loop.step(kw)
     assert (out.state, out.reason) == ("aborted", "malfunction")
-    assert np.all(np.asarray(out.brake_forces_n) == 0.0)
+    # Followed by braking (issue #12): symmetric, no yaw moment.
+    assert out.intervention == "braking" and out.yaw_moment_nm == 0.0
 
 
 def test_losing_the_brakes_mid_manoeuvre_replans_for_steering_only():
@@ -323,7 +332,8 @@ def test_malformed_arguments_only_raise_value_or_type_errors(arg, value):
     # validates): a finite, passive output.
     for name in ("steering_angle_rad", "yaw_moment_nm", "lateral_error_m", "heading_error_rad"):
         assert math.isfinite(getattr(out, name)), name
-    assert np.all(np.asarray(out.brake_forces_n) == 0.0)
+    if out.intervention != "braking":
+        assert np.all(np.asarray(out.brake_forces_n) == 0.0)
     assert out.state != "in_regulation"
 
 

@@ -267,7 +267,13 @@ def test_no_feasible_replan_aborts_and_releases_the_commands(evasion):
     abort = r.first("aborted")
     o = r.outputs[abort]
     assert o.reason == "no_feasible_replan"
-    assert o.yaw_moment_nm == 0.0 and np.all(o.brake_forces_n == 0.0)
+    # The steering and the yaw moment are released; the abort is followed
+    # by braking while the pedestrian is still in the way (issue #12):
+    # symmetric forces, no yaw moment.
+    assert o.yaw_moment_nm == 0.0
+    assert o.intervention == "braking" and o.deceleration_request_mps2 > 0.0
+    f = np.asarray(o.brake_forces_n)
+    assert f[0] == f[1] and f[2] == f[3]
 
 
 @pytest.mark.parametrize(
