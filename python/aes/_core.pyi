@@ -115,7 +115,7 @@ class Aes:
         `mode`: the actuation of the manoeuvre ("steering", "braking",
         "combined"); `cycle_dt_s`: the period of `step`, in [0.001, 1] s.
         """
-    def step(self, *, time_s: builtins.float, ego: EgoState, targets: collections.abc.Iterable[Target], drivable: DrivableSpace, driver_steering_angle_rad: builtins.float = 0.0, driver_override: builtins.bool = False, perception_ok: builtins.bool = True, enable: builtins.bool = True, reset: builtins.bool = False, brake_fault: builtins.bool = False, steering_fault: builtins.bool = False, fatal_fault: builtins.bool = False, mu: builtins.float = 1.0) -> StepOutput:
+    def step(self, *, time_s: builtins.float, ego: EgoState, targets: collections.abc.Iterable[Target], drivable: DrivableSpace, driver_steering_angle_rad: builtins.float = 0.0, driver_override: builtins.bool = False, perception_ok: builtins.bool = True, enable: builtins.bool = True, reset: builtins.bool = False, brake_fault: builtins.bool = False, steering_fault: builtins.bool = False, fatal_fault: builtins.bool = False, mu: builtins.float = 1.0, driver_brake_override: builtins.bool = False) -> StepOutput:
         r"""
         One cycle of the whole pipeline.
         
@@ -957,6 +957,20 @@ class StepOutput:
         Yaw moment realised by the differential braking, N·m (left positive).
         """
     @property
+    def intervention(self) -> typing.Literal['none', 'warning', 'braking', 'evading', 'evading_with_braking']:
+        r"""
+        The branch of the emergency policy that acted this cycle: "none",
+        "warning", "braking" (last-moment or mitigation braking, no
+        steering), "evading" or "evading_with_braking" (the path's
+        pre-braking).
+        """
+    @property
+    def deceleration_request_mps2(self) -> builtins.float:
+        r"""
+        Longitudinal deceleration request, m/s² (≥ 0); `brake_forces_n`
+        carry it.
+        """
+    @property
     def brake_forces_n(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         Brake-force magnitudes [fl, fr, rl, rr], N (≥ 0), float64 (4,).
@@ -1049,6 +1063,12 @@ class StepOutput:
     def active_path_invalid(self) -> builtins.bool:
         r"""
         The active path failed its validity check this cycle.
+        """
+    @property
+    def braking_avoids(self) -> builtins.bool:
+        r"""
+        Whether braking alone (from now) avoids every predicted collision
+        (True when there is nothing to avoid).
         """
     def to_dict(self) -> dict[str, typing.Any]:
         r"""
@@ -1176,7 +1196,7 @@ class Target:
 @typing.final
 class Tuning:
     r"""
-    Tuning(*, prebrake_time_s=..., use_prebraking=..., max_heading_rad=..., max_curvature_rate_per_m_s=..., counter_steer_ratio=..., paths_per_side=..., stabilisation_time_s=..., presample_dt_s=..., lateral_margin_m=..., extra_offset=..., min_speed_mps=..., lateral_accel_threshold=..., max_friction_utilisation=..., coarse_dt_s=..., fine_dt_s=..., safety_margin_m=..., cost_weight_lateral_accel=..., cost_weight_longitudinal_accel=..., cost_weight_proximity=..., proximity_reference_distance_m=..., post_manoeuvre_horizon_s=..., tte_factor=..., trigger_margin_s=..., warning_time_s=..., max_target_range_m=..., handback_lateral_drift_m=..., stabilisation_decel_mps2=..., controller_poles_per_s=..., brake_split_front=..., combined_brake_share=..., )
+    Tuning(*, prebrake_time_s=..., use_prebraking=..., max_heading_rad=..., max_curvature_rate_per_m_s=..., counter_steer_ratio=..., paths_per_side=..., stabilisation_time_s=..., presample_dt_s=..., lateral_margin_m=..., extra_offset=..., min_speed_mps=..., lateral_accel_threshold=..., max_friction_utilisation=..., coarse_dt_s=..., fine_dt_s=..., safety_margin_m=..., cost_weight_lateral_accel=..., cost_weight_longitudinal_accel=..., cost_weight_proximity=..., proximity_reference_distance_m=..., post_manoeuvre_horizon_s=..., tte_factor=..., trigger_margin_s=..., warning_time_s=..., max_target_range_m=..., handback_lateral_drift_m=..., stabilisation_decel_mps2=..., controller_poles_per_s=..., brake_split_front=..., combined_brake_share=..., intervention_policy=..., brake_margin_s=..., )
     --
     
     Calibration of every block of the AES pipeline.
@@ -1220,6 +1240,8 @@ class Tuning:
     - ``controller_poles_per_s``: The two freely placed closed-loop poles (σ1, σ2), real and < 0, 1/s.
     - ``brake_split_front``: Front share i_f of the differential brake force (i_r = 1 − i_f).
     - ``combined_brake_share``: Share of the virtual control effort given to differential braking in the combined mode, in [0, 1].
+    - ``intervention_policy``: Which branch acts while braking alone still avoids: "brake_first" (default: brake at the last moment, steer only when braking can no longer avoid), "warn_first" (warn instead of braking), "paper" (the paper's trigger alone).
+    - ``brake_margin_s``: Decision margin of the last-moment braking, s, in [0, 2].
     """
     @property
     def prebrake_time_s(self) -> builtins.float:
@@ -1372,6 +1394,16 @@ class Tuning:
         r"""
         Share of the virtual control effort given to differential braking in the combined mode, in [0, 1].
         """
+    @property
+    def intervention_policy(self) -> typing.Literal['brake_first', 'warn_first', 'paper']:
+        r"""
+        Which branch acts while braking alone still avoids: "brake_first" (default: brake at the last moment, steer only when braking can no longer avoid), "warn_first" (warn instead of braking), "paper" (the paper's trigger alone).
+        """
+    @property
+    def brake_margin_s(self) -> builtins.float:
+        r"""
+        Decision margin of the last-moment braking, s, in [0, 2].
+        """
     def to_dict(self) -> dict[str, typing.Any]:
         r"""
         The fields as a dict.
@@ -1404,8 +1436,8 @@ class Tuning:
         r"""
         a_y,threshold(v), m/s²: linear in the table, constant beyond its ends.
         """
-    def __new__(cls, *, prebrake_time_s: builtins.float = 0.2, use_prebraking: builtins.bool = False, max_heading_rad: builtins.float = 0.2, max_curvature_rate_per_m_s: builtins.float = 0.2, counter_steer_ratio: builtins.float = 0.8, paths_per_side: builtins.int = 10, stabilisation_time_s: builtins.float = 1.0, presample_dt_s: builtins.float = 0.005, lateral_margin_m: builtins.float = 0.1, extra_offset: builtins.bool = True, min_speed_mps: builtins.float = 2.0, lateral_accel_threshold: typing.Sequence[tuple[builtins.float, builtins.float]] = [(10.0, 9.0), (20.0, 8.0), (40.0, 6.0)], max_friction_utilisation: builtins.float = 0.8, coarse_dt_s: builtins.float = 0.1, fine_dt_s: builtins.float = 0.01, safety_margin_m: builtins.float = 0.1, cost_weight_lateral_accel: builtins.float = 1.0, cost_weight_longitudinal_accel: builtins.float = 0.5, cost_weight_proximity: builtins.float = 5.0, proximity_reference_distance_m: builtins.float = 1.0, post_manoeuvre_horizon_s: builtins.float = 2.0, tte_factor: builtins.float = 0.5, trigger_margin_s: builtins.float = 0.1, warning_time_s: builtins.float = 0.6, max_target_range_m: builtins.float = 100.0, handback_lateral_drift_m: builtins.float = 0.5, stabilisation_decel_mps2: builtins.float = 4.0, controller_poles_per_s: tuple[builtins.float, builtins.float] = (-4.0, -5.0), brake_split_front: builtins.float = 0.6, combined_brake_share: builtins.float = 0.5) -> Tuning: ...
-    def replace(self, *, prebrake_time_s: builtins.float = ..., use_prebraking: builtins.bool = ..., max_heading_rad: builtins.float = ..., max_curvature_rate_per_m_s: builtins.float = ..., counter_steer_ratio: builtins.float = ..., paths_per_side: builtins.int = ..., stabilisation_time_s: builtins.float = ..., presample_dt_s: builtins.float = ..., lateral_margin_m: builtins.float = ..., extra_offset: builtins.bool = ..., min_speed_mps: builtins.float = ..., lateral_accel_threshold: typing.Sequence[tuple[builtins.float, builtins.float]] = ..., max_friction_utilisation: builtins.float = ..., coarse_dt_s: builtins.float = ..., fine_dt_s: builtins.float = ..., safety_margin_m: builtins.float = ..., cost_weight_lateral_accel: builtins.float = ..., cost_weight_longitudinal_accel: builtins.float = ..., cost_weight_proximity: builtins.float = ..., proximity_reference_distance_m: builtins.float = ..., post_manoeuvre_horizon_s: builtins.float = ..., tte_factor: builtins.float = ..., trigger_margin_s: builtins.float = ..., warning_time_s: builtins.float = ..., max_target_range_m: builtins.float = ..., handback_lateral_drift_m: builtins.float = ..., stabilisation_decel_mps2: builtins.float = ..., controller_poles_per_s: tuple[builtins.float, builtins.float] = ..., brake_split_front: builtins.float = ..., combined_brake_share: builtins.float = ...) -> Tuning:
+    def __new__(cls, *, prebrake_time_s: builtins.float = 0.2, use_prebraking: builtins.bool = False, max_heading_rad: builtins.float = 0.2, max_curvature_rate_per_m_s: builtins.float = 0.2, counter_steer_ratio: builtins.float = 0.8, paths_per_side: builtins.int = 10, stabilisation_time_s: builtins.float = 1.0, presample_dt_s: builtins.float = 0.005, lateral_margin_m: builtins.float = 0.1, extra_offset: builtins.bool = True, min_speed_mps: builtins.float = 2.0, lateral_accel_threshold: typing.Sequence[tuple[builtins.float, builtins.float]] = [(10.0, 9.0), (20.0, 8.0), (40.0, 6.0)], max_friction_utilisation: builtins.float = 0.8, coarse_dt_s: builtins.float = 0.1, fine_dt_s: builtins.float = 0.01, safety_margin_m: builtins.float = 0.1, cost_weight_lateral_accel: builtins.float = 1.0, cost_weight_longitudinal_accel: builtins.float = 0.5, cost_weight_proximity: builtins.float = 5.0, proximity_reference_distance_m: builtins.float = 1.0, post_manoeuvre_horizon_s: builtins.float = 2.0, tte_factor: builtins.float = 0.5, trigger_margin_s: builtins.float = 0.1, warning_time_s: builtins.float = 0.6, max_target_range_m: builtins.float = 100.0, handback_lateral_drift_m: builtins.float = 0.5, stabilisation_decel_mps2: builtins.float = 4.0, controller_poles_per_s: tuple[builtins.float, builtins.float] = (-4.0, -5.0), brake_split_front: builtins.float = 0.6, combined_brake_share: builtins.float = 0.5, intervention_policy: builtins.str = 'brake_first', brake_margin_s: builtins.float = 0.2) -> Tuning: ...
+    def replace(self, *, prebrake_time_s: builtins.float = ..., use_prebraking: builtins.bool = ..., max_heading_rad: builtins.float = ..., max_curvature_rate_per_m_s: builtins.float = ..., counter_steer_ratio: builtins.float = ..., paths_per_side: builtins.int = ..., stabilisation_time_s: builtins.float = ..., presample_dt_s: builtins.float = ..., lateral_margin_m: builtins.float = ..., extra_offset: builtins.bool = ..., min_speed_mps: builtins.float = ..., lateral_accel_threshold: typing.Sequence[tuple[builtins.float, builtins.float]] = ..., max_friction_utilisation: builtins.float = ..., coarse_dt_s: builtins.float = ..., fine_dt_s: builtins.float = ..., safety_margin_m: builtins.float = ..., cost_weight_lateral_accel: builtins.float = ..., cost_weight_longitudinal_accel: builtins.float = ..., cost_weight_proximity: builtins.float = ..., proximity_reference_distance_m: builtins.float = ..., post_manoeuvre_horizon_s: builtins.float = ..., tte_factor: builtins.float = ..., trigger_margin_s: builtins.float = ..., warning_time_s: builtins.float = ..., max_target_range_m: builtins.float = ..., handback_lateral_drift_m: builtins.float = ..., stabilisation_decel_mps2: builtins.float = ..., controller_poles_per_s: tuple[builtins.float, builtins.float] = ..., brake_split_front: builtins.float = ..., combined_brake_share: builtins.float = ..., intervention_policy: builtins.str = ..., brake_margin_s: builtins.float = ...) -> Tuning:
         r"""
         A validated copy with the given fields changed.
         """

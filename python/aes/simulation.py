@@ -65,6 +65,7 @@ MODES = ("steering", "braking", "combined")
 STATE_NAMES = dict(enumerate(SimulationRun.STATE_NAMES))
 _IN_REGULATION = SimulationRun.STATE_NAMES.index("in_regulation")
 
+
 _FloatArray = NDArray[np.float64]
 
 

@@ -24,7 +24,18 @@
 //!    the faults; a check that did not run is [`Check::NotChecked`], never
 //!    "fine". Starting or replanning a manoeuvre hands its path on.
 //! 5. **Control** (§IV-G, [`crate::control`]) along the fine resampling of
-//!    the active path.
+//!    the active path, with the path's pre-braking (scenarios 1–3)
+//!    allocated together with the yaw moment (`aes/emergency.rs`).
+//! 6. **Brake** ([`crate::policy`], `aes/emergency.rs`): every cycle with a
+//!    fresh world, between 3 and 4, the braking facts (a braked
+//!    no-intervention path against the predicted targets,
+//!    [`crate::braking`]); the trigger the state machine sees is held at
+//!    Warning while braking alone still avoids. After 5, whenever no
+//!    evasion runs, the last-moment braking, the mitigation braking when
+//!    braking cannot avoid (before the trigger, without a feasible path,
+//!    after an abort), released by the driver's brake override;
+//!    [`StepOutput::deceleration_request_mps2`] and the brake forces carry
+//!    it, [`StepOutput::intervention`] names the acting branch.
 //!
 //! The step never allocates, never panics and is bounded: every loop runs
 //! over a fixed-capacity collection. Invalid per-cycle inputs never reach
@@ -87,6 +98,7 @@
 //! # Ok::<(), aes_core::AesError>(())
 //! ```
 
+mod emergency;
 mod phases;
 
 use heapless::Vec;
@@ -101,6 +113,7 @@ use crate::geometry::Pose2;
 use crate::limits::MAX_PATHS;
 use crate::path::Path;
 use crate::planner::PathSet;
+use crate::policy::{gate_trigger, BrakingLatch};
 use crate::ranking::PathEvaluation;
 use crate::selection::FinePath;
 use crate::state_machine::{AesState, Check, Events, StateMachine, StateMachineState};
@@ -158,6 +171,8 @@ pub struct Aes {
     time: TimeState,
     /// The error of this cycle's planning or path evaluation, if any.
     plan_error: Option<AesError>,
+    /// The braking branch's memory ([`crate::policy`]).
+    braking_latch: BrakingLatch,
 }
 
 /// The facts of the inputs and actuators that every phase reads.
@@ -238,6 +253,7 @@ impl Aes {
             replans: 0,
             time: TimeState::default(),
             plan_error: None,
+            braking_latch: BrakingLatch::default(),
         })
     }
 
@@ -300,6 +316,7 @@ impl Aes {
         self.fine_path = FinePath::default();
         self.replans = 0;
         self.time = TimeState::default();
+        self.braking_latch = BrakingLatch::default();
     }
 
     /// One cycle of the whole pipeline (module docs). Never panics, never
@@ -344,6 +361,25 @@ impl Aes {
         // 3. Monitor.
         let monitor = self.monitor_phase(input, &health, &conditioning, regulating);
         planned = planned || monitor.replan != Check::NotChecked;
+        // The braking facts (crate::policy): every cycle with a fresh
+        // world, against the targets in the road frame at now; the trigger
+        // the state machine sees is held at Warning while braking alone
+        // still avoids.
+        let facts = health.usable.then(|| {
+            let ttc_s = if plan.trigger.is_some() {
+                plan.ttc_s
+            } else if regulating {
+                monitor.ttc_s
+            } else {
+                self.ttc_now(input)
+            };
+            self.braking_facts(input, &health, ttc_s)
+        });
+        let policy = self.config.tuning.intervention_policy;
+        let trigger = plan
+            .trigger
+            .map(|t| facts.map_or(t, |f| gate_trigger(policy, &f.assessment, t)));
+        let plan = Planned { trigger, ..plan };
         // 4. Decide.
         let events = Events {
             enable: input.enable,
@@ -364,10 +400,30 @@ impl Aes {
             vehicle_stable: cond.inputs_ok && self.vehicle_stable(input),
             driver_override: input.driver_override,
         };
+        let was_regulating = self.sm_state.state == AesState::InRegulation;
         let decision = self.decide(input, &events, health.plan_mode);
+        let evasion_aborted = was_regulating && decision.0.state == AesState::Aborted;
         let mut out = self.output(&cond, &plan, &monitor, decision, planned);
         // 5. Control.
         self.control_phase(input, &health, &mut out);
+        // 6. The braking branch, whenever no evasion runs.
+        let feasible_path = if monitor.replan != Check::NotChecked {
+            Some(monitor.replan.passed())
+        } else if plan.feasible_path != Check::NotChecked {
+            Some(plan.feasible_path.passed())
+        } else {
+            None
+        };
+        self.brake_phase(
+            input,
+            &health,
+            &emergency::BrakeContext {
+                facts,
+                evasion_aborted,
+                feasible_path,
+            },
+            &mut out,
+        );
         out
     }
 }

@@ -31,6 +31,7 @@
 #![forbid(unsafe_code)]
 
 pub mod aes;
+pub mod braking;
 pub mod capability;
 pub mod collision;
 pub mod conditioning;
@@ -43,6 +44,7 @@ pub mod limits;
 pub mod math;
 pub mod path;
 pub mod planner;
+pub mod policy;
 pub mod ranking;
 pub mod road;
 pub mod selection;

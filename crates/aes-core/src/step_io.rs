@@ -5,6 +5,7 @@
 
 use crate::control::ControlMode;
 use crate::drivable::DrivableSpace;
+use crate::policy::Intervention;
 use crate::state_machine::{AesState, TransitionReason};
 use crate::target::TargetSet;
 use crate::trigger::TriggerDecision;
@@ -73,6 +74,10 @@ pub struct StepInput<'a> {
     pub faults: Faults,
     /// Estimated tyre–road friction coefficient (both axles).
     pub mu: f64,
+    /// The driver overrides the brakes (accelerator or kick-down beyond the
+    /// override threshold): the AES does not brake ([`crate::policy`]).
+    /// `driver_override` is the steering override.
+    pub driver_brake_override: bool,
 }
 
 impl<'a> StepInput<'a> {
@@ -98,6 +103,7 @@ impl<'a> StepInput<'a> {
             reset: false,
             faults: Faults::default(),
             mu: 1.0,
+            driver_brake_override: false,
         }
     }
 }
@@ -189,4 +195,13 @@ pub struct StepOutput {
     /// error of the planning or path evaluation (e.g. an inconsistent
     /// drivable space, a capacity). The AES is never off without a word.
     pub unavailable_reason: Option<&'static str>,
+    /// Longitudinal deceleration request, m/s² (≥ 0): the braking branch
+    /// (last-moment or mitigation braking, [`crate::policy`]) or the active
+    /// path's pre-braking; [`StepOutput::brake_forces_n`] carry it.
+    pub deceleration_request_mps2: f64,
+    /// The branch of the emergency policy that acted this cycle.
+    pub intervention: Intervention,
+    /// Whether braking alone (from now) avoids every predicted collision
+    /// (true when there is nothing to avoid or no fresh world this cycle).
+    pub braking_avoids: bool,
 }

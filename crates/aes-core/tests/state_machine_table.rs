@@ -1009,3 +1009,80 @@ fn config_errors_name_the_field() {
     })
     .unwrap();
 }
+
+/// The emergency policy's gate in front of the table (`policy::gate_trigger`,
+/// issue #12): over every state and every combination of the boolean events
+/// and trigger decisions, while braking alone still avoids, the braking-first
+/// policies never enter regulation (the decision becomes a warning, which the
+/// table turns into Warning where it would have regulated); the paper's
+/// policy leaves the table exactly as it was; and when braking cannot avoid,
+/// every policy leaves it as it was.
+#[test]
+fn the_policy_gate_never_starts_an_evasion_while_braking_avoids() {
+    use aes_core::braking::BrakingAssessment;
+    use aes_core::policy::{gate_trigger, InterventionPolicy};
+    let avoids = BrakingAssessment::clear(9.0);
+    let cannot = BrakingAssessment {
+        capability_mps2: 9.0,
+        braked_contact_s: 1.0,
+        delayed_braked_contact_s: 1.0,
+    };
+    let mut gated_to_warning = 0_u32;
+    const CHECKS: [Check; 3] = [Check::NotChecked, Check::Passed, Check::Failed];
+    for state in AesState::ALL {
+        for bits in 0_u32..(1 << 10) {
+            for trigger in [
+                None,
+                Some(TriggerDecision::None),
+                Some(TriggerDecision::Warning),
+                Some(TriggerDecision::Regulation),
+                Some(TriggerDecision::TooLate),
+            ] {
+                for feasible_path in CHECKS {
+                    for active_path in CHECKS {
+                        let b = |k: u32| bits & (1 << k) != 0;
+                        let base = Events {
+                            enable: b(0),
+                            reset: b(1),
+                            fatal: b(2),
+                            system_error: b(3),
+                            malfunction: b(4),
+                            perception_ok: b(5),
+                            targets_available: b(6),
+                            trigger,
+                            feasible_path,
+                            active_path,
+                            replan: feasible_path,
+                            manoeuvre_complete: b(7),
+                            driver_override: b(8),
+                            vehicle_stable: b(9),
+                        };
+                        let raw = update(state, &base);
+                        for policy in InterventionPolicy::VARIANTS.iter().copied() {
+                            for (assessment, braking_avoids) in [(avoids, true), (cannot, false)] {
+                                let mut e = base;
+                                e.trigger = trigger.map(|t| gate_trigger(policy, &assessment, t));
+                                let t = update(state, &e);
+                                let ctx = || format!("{policy} {state:?} {base:?} -> {t:?}");
+                                if braking_avoids && policy != InterventionPolicy::Paper {
+                                    assert!(
+                                        !(state != InRegulation && t.state == InRegulation),
+                                        "{}",
+                                        ctx()
+                                    );
+                                    if raw.start_manoeuvre {
+                                        assert_eq!(t.state, Warning, "{}", ctx());
+                                        gated_to_warning += 1;
+                                    }
+                                } else {
+                                    assert_eq!(t, raw, "{}", ctx());
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(gated_to_warning > 0);
+}

@@ -668,6 +668,18 @@ fn metrics_dict<'py>(py: Python<'py>, m: &RunMetrics) -> PyResult<Bound<'py, PyD
     )?;
     d.set_item("aes_unavailable_first_s", m.aes_unavailable_first_s)?;
     d.set_item("aes_unavailable_cycles", m.aes_unavailable_cycles)?;
+    d.set_item(
+        "interventions",
+        m.interventions
+            .iter()
+            .map(|i| i.as_str())
+            .collect::<Vec<_>>(),
+    )?;
+    d.set_item("braking_time_s", m.braking_time_s)?;
+    d.set_item(
+        "max_deceleration_request_mps2",
+        m.max_deceleration_request_mps2,
+    )?;
     Ok(d)
 }
 

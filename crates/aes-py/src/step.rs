@@ -176,6 +176,15 @@ py_record! {
         steering_angle_rad: f64 = s.inner.steering_angle_rad;
         /// Yaw moment realised by the differential braking, N·m (left positive).
         yaw_moment_nm: f64 = s.inner.yaw_moment_nm;
+        /// The branch of the emergency policy that acted this cycle: "none",
+        /// "warning", "braking" (last-moment or mitigation braking, no
+        /// steering), "evading" or "evading_with_braking" (the path's
+        /// pre-braking).
+        #[stub = "typing.Literal['none', 'warning', 'braking', 'evading', 'evading_with_braking']"]
+        intervention: &'static str = s.inner.intervention.as_str();
+        /// Longitudinal deceleration request, m/s² (≥ 0); `brake_forces_n`
+        /// carry it.
+        deceleration_request_mps2: f64 = s.inner.deceleration_request_mps2;
     }
     hidden {
         /// Brake-force magnitudes [fl, fr, rl, rr], N (≥ 0), float64 (4,).
@@ -234,6 +243,9 @@ match s.inner.time_issue {
         dropped_targets: usize = s.inner.dropped_targets;
         /// The active path failed its validity check this cycle.
         active_path_invalid: bool = s.inner.active_path_invalid;
+        /// Whether braking alone (from now) avoids every predicted collision
+        /// (True when there is nothing to avoid).
+        braking_avoids: bool = s.inner.braking_avoids;
     }
     methods {}
 }
@@ -293,6 +305,7 @@ named_flags!(
     brake_fault,
     steering_fault,
     fatal_fault,
+    driver_brake_override,
 );
 
 #[pyo3_stub_gen::derive::gen_stub_pymethods]
@@ -372,6 +385,7 @@ impl PyAes {
         steering_fault = false,
         fatal_fault = false,
         mu = 1.0,
+        driver_brake_override = false,
     ))]
     #[allow(clippy::too_many_arguments)]
     fn step(
@@ -396,6 +410,7 @@ impl PyAes {
         #[pyo3(from_py_with = steering_fault)] steering_fault: bool,
         #[pyo3(from_py_with = fatal_fault)] fatal_fault: bool,
         #[pyo3(from_py_with = convert::mu)] mu: f64,
+        #[pyo3(from_py_with = driver_brake_override)] driver_brake_override: bool,
     ) -> PyResult<PyStepOutput> {
         let targets: Box<TargetSet> = target_set("targets", targets)?;
         let drivable = drivable_arg(drivable)?.get();
@@ -416,6 +431,7 @@ impl PyAes {
                 fatal: fatal_fault,
             },
             mu,
+            driver_brake_override,
         };
         let aes = &mut self.inner;
         let out = py.detach(|| aes.step(&input));

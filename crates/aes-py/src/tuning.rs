@@ -7,6 +7,7 @@
 use std::path::PathBuf;
 
 use aes_core::limits::{LATERAL_ACCEL_TABLE_LEN, MAX_PATHS_PER_SIDE};
+use aes_core::policy::InterventionPolicy;
 use aes_core::{LateralAccelPoint, Tuning};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyString, PyTuple};
@@ -116,6 +117,17 @@ fn paths_count(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<usize> {
     usize::try_from(n).map_err(|_| input_error(field, "must be a positive integer", None))
 }
 
+/// An intervention policy by its word.
+fn policy_word(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<InterventionPolicy> {
+    const EXPECTED: &str = "one of 'brake_first', 'warn_first', 'paper'";
+    let word = obj
+        .cast::<PyString>()
+        .map_err(|_| type_error(field, EXPECTED, obj))?;
+    word.to_str()?
+        .parse::<InterventionPolicy>()
+        .map_err(|e| input_error(field, &e.to_string(), None))
+}
+
 /// A pair of real poles.
 fn poles(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
     let items = fixed_items(field, obj, 2, "a pair of real numbers")?;
@@ -161,6 +173,8 @@ fn all_fields_are_bound(t: &Tuning) {
         controller_poles_per_s: _,
         brake_split_front: _,
         combined_brake_share: _,
+        intervention_policy: _,
+        brake_margin_s: _,
     } = t;
 }
 
@@ -243,6 +257,11 @@ py_record! {
         brake_split_front: f64 = s.inner.brake_split_front => real;
         /// Share of the virtual control effort given to differential braking in the combined mode, in [0, 1].
         combined_brake_share: f64 = s.inner.combined_brake_share => real;
+        /// Which branch acts while braking alone still avoids: "brake_first" (default: brake at the last moment, steer only when braking can no longer avoid), "warn_first" (warn instead of braking), "paper" (the paper's trigger alone).
+        #[stub = "typing.Literal['brake_first', 'warn_first', 'paper']"]
+        intervention_policy: &'static str = s.inner.intervention_policy.as_str() => policy_word;
+        /// Decision margin of the last-moment braking, s, in [0, 2].
+        brake_margin_s: f64 = s.inner.brake_margin_s => real;
     }
     methods {
         #[new]

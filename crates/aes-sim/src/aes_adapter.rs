@@ -30,8 +30,12 @@
 //!   it steers, the driver's angle otherwise), enable,
 //!   no fault, no driver override;
 //! - output: the steering command when the AES steers (`active_mode` is
-//!   Steering or Combined), else the driver's; the four brake forces; the
-//!   state and the trigger figures as `aes.*` status channels.
+//!   Steering or Combined), else the driver's; the four brake forces (the
+//!   deceleration request and the yaw moment); the state, the trigger
+//!   figures and the acting branch of the policy (`aes.intervention`: the
+//!   code of `aes_core::policy::Intervention`, 0 none … 4
+//!   evading_with_braking; `aes.decel_request_mps2`, `aes.braking_avoids`)
+//!   as `aes.*` status channels.
 //!
 //! Capacity: more sensed objects than `aes_core::limits::MAX_TARGETS` are
 //! refused by the core's `TargetSet`; the adapter reports the number it
@@ -42,6 +46,7 @@ use std::borrow::Cow;
 use aes_core::aes::{Aes, AesConfig, EgoState, Faults, StepInput, StepOutput};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M};
 use aes_core::math::{abs, atan2, hypot, sin_cos};
+use aes_core::policy::Intervention;
 use aes_core::road::to_road;
 use aes_core::state_machine::{AesState, TransitionReason};
 use aes_core::target::{Target, TargetKind, TargetSet};
@@ -342,6 +347,7 @@ impl Controller for AesController {
             reset: false,
             faults: Faults::default(),
             mu: input.road.friction_coefficient,
+            driver_brake_override: false,
         };
         let out = self.aes.step(&step_input);
         self.last = Some(out);
@@ -398,12 +404,19 @@ pub struct AesStatus {
     /// `stabilising`): the AES holds the car along the road until it is
     /// stable enough to hand back.
     pub stabilising: bool,
+    /// The acting branch of the emergency policy (channel: its index, 0
+    /// none … 4 evading_with_braking).
+    pub intervention: Intervention,
+    /// Deceleration request, m/s².
+    pub decel_request_mps2: f64,
+    /// Braking alone (from now) avoids every predicted collision.
+    pub braking_avoids: bool,
 }
 
 impl AesStatus {
     /// The channel names (without the runner's `status.` prefix), in the
     /// order of [`Self::values`].
-    pub const CHANNELS: [&'static str; 15] = [
+    pub const CHANNELS: [&'static str; 18] = [
         "aes.state",
         "aes.ttc_s",
         "aes.tte_s",
@@ -419,6 +432,9 @@ impl AesStatus {
         "aes.adapter_dropped",
         "aes.manoeuvre_time_s",
         "aes.stabilising",
+        "aes.intervention",
+        "aes.decel_request_mps2",
+        "aes.braking_avoids",
     ];
 
     /// The status of the cycle that gave `out`, with `dropped` objects the
@@ -441,13 +457,16 @@ impl AesStatus {
             adapter_dropped: dropped,
             manoeuvre_time_s: out.manoeuvre_time_s,
             stabilising: out.reason == TransitionReason::Stabilising,
+            intervention: out.intervention,
+            decel_request_mps2: out.deceleration_request_mps2,
+            braking_avoids: out.braking_avoids,
         }
     }
 
     /// The channel values, in the order of [`Self::CHANNELS`] (flags 0/1,
     /// counts as floats, no manoeuvre time as NaN).
     #[must_use]
-    pub fn values(&self) -> [f64; 15] {
+    pub fn values(&self) -> [f64; 18] {
         let flag = |b: bool| if b { 1.0 } else { 0.0 };
         [
             state_code(self.state),
@@ -465,6 +484,9 @@ impl AesStatus {
             aes_core::math::to_f64(self.adapter_dropped),
             self.manoeuvre_time_s.unwrap_or(f64::NAN),
             flag(self.stabilising),
+            aes_core::math::to_f64(self.intervention.index()),
+            self.decel_request_mps2,
+            flag(self.braking_avoids),
         ]
     }
 

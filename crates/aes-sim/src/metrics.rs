@@ -10,6 +10,7 @@
 //! are not here: they are the baseline run's own [`Summary`] values.
 
 use aes_core::path::Side;
+use aes_core::policy::Intervention;
 
 use crate::recorder::{PlanEvent, PlanSnapshot};
 use crate::results::{SimResult, TimeSeries};
@@ -86,6 +87,42 @@ pub struct RunMetrics {
     pub aes_unavailable_first_s: Option<f64>,
     /// Cycles in which it could not run.
     pub aes_unavailable_cycles: usize,
+    /// The branches of the emergency policy that acted (`status.aes.intervention`
+    /// other than none), in order of first appearance; empty for a
+    /// controller that does not log it.
+    pub interventions: Vec<Intervention>,
+    /// First row at which the braking branch acted, s.
+    pub braking_time_s: Option<f64>,
+    /// Largest `status.aes.decel_request_mps2`, m/s² (None when not logged).
+    pub max_deceleration_request_mps2: Option<f64>,
+}
+
+/// The branches of `status.aes.intervention` in order of first appearance
+/// (none left out), and the time of the first braking row.
+fn interventions(series: &TimeSeries) -> (Vec<Intervention>, Option<f64>) {
+    let mut branches = Vec::new();
+    let mut braking_s = None;
+    let (Some(codes), Some(time)) = (series.get("status.aes.intervention"), series.get("time_s"))
+    else {
+        return (branches, braking_s);
+    };
+    for (code, t) in codes.iter().zip(time) {
+        let word = Intervention::VARIANTS
+            .iter()
+            .copied()
+            .find(|i| aes_core::math::to_f64(i.index()) == *code);
+        let Some(word) = word else { continue };
+        if word == Intervention::None {
+            continue;
+        }
+        if !branches.contains(&word) {
+            branches.push(word);
+        }
+        if braking_s.is_none() && word == Intervention::Braking {
+            braking_s = Some(*t);
+        }
+    }
+    (branches, braking_s)
 }
 
 /// `Some(x)` when finite.
@@ -265,6 +302,13 @@ impl RunMetrics {
             clippy::as_conversions
         )]
         let replans = replanned as usize;
+        let (branches, braking_time_s) = interventions(series);
+        let max_decel = series.get("status.aes.decel_request_mps2").and_then(|c| {
+            c.iter()
+                .copied()
+                .filter(|v| v.is_finite())
+                .fold(None::<f64>, |m, v| Some(m.map_or(v, |m| m.max(v))))
+        });
         Self {
             scenario: s.scenario.clone(),
             controller: s.controller.clone(),
@@ -301,6 +345,9 @@ impl RunMetrics {
             aes_unavailable_reason: s.aes_unavailable_reason.clone(),
             aes_unavailable_first_s: s.aes_unavailable_first_s,
             aes_unavailable_cycles: s.aes_unavailable_cycles,
+            interventions: branches,
+            braking_time_s,
+            max_deceleration_request_mps2: max_decel,
         }
     }
 }

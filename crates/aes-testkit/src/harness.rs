@@ -12,7 +12,7 @@ use aes_core::control::ControlMode;
 use aes_core::drivable::DrivableSpace;
 use aes_core::state_machine::AesState;
 use aes_core::target::TargetSet;
-use aes_core::{Tuning, Vehicle};
+use aes_core::Vehicle;
 
 use crate::invariants::{check_step, Previous};
 use crate::plant::KinematicPlant;
@@ -36,6 +36,7 @@ pub struct Cycle {
     pub reset: bool,
     pub faults: Faults,
     pub mu: f64,
+    pub driver_brake_override: bool,
 }
 
 impl Cycle {
@@ -55,6 +56,7 @@ impl Cycle {
             reset: self.reset,
             faults: self.faults,
             mu: self.mu,
+            driver_brake_override: self.driver_brake_override,
         }
     }
 }
@@ -90,7 +92,10 @@ impl Sim {
     pub fn new(mode: ControlMode, walkers: Vec<Walker>) -> Self {
         let config = AesConfig {
             mode,
-            ..AesConfig::standard(Vehicle::passenger_car(), Tuning::standard())
+            // The paper's policy: these scenes (a pedestrian standing 45 m
+            // ahead at 20 m/s) test the evasion, which the default policy
+            // would replace by braking (`crate::determinism::tuning`).
+            ..AesConfig::standard(Vehicle::passenger_car(), crate::determinism::tuning())
         };
         let aes =
             Aes::new(config.clone()).unwrap_or_else(|e| panic!("the presets are refused: {e:?}"));
@@ -136,6 +141,7 @@ impl Sim {
             reset,
             faults,
             mu,
+            driver_brake_override,
             ..
         } = StepInput::nominal(self.time_s, ego, &targets, &drivable);
         Cycle {
@@ -151,6 +157,7 @@ impl Sim {
             reset,
             faults,
             mu,
+            driver_brake_override,
         }
     }
 

@@ -109,6 +109,10 @@ impl Aes {
                     &mut self.targets_in_path,
                 );
                 out.dropped_targets = Some(dropped);
+                // On the trigger's own grid with half the safety margin: an
+                // unchanged world keeps the accepted path valid; the other
+                // half is the tracking-error bound (docs/paper-notes.md,
+                // "The emergency policy", 4).
                 let validity = monitor_active(
                     &m.path,
                     tau,
@@ -216,6 +220,9 @@ impl Aes {
                 InputIssue::Invalid(field) => Some(field),
                 InputIssue::None => self.plan_error.map(|e| e.field()),
             },
+            deceleration_request_mps2: 0.0,
+            intervention: crate::policy::Intervention::None,
+            braking_avoids: true,
         }
     }
 
@@ -273,6 +280,7 @@ impl Aes {
         out.lateral_error_m = c.errors.lateral_error_m;
         out.heading_error_rad = c.errors.heading_error_rad;
         out.active_mode = c.active_mode;
+        self.evasion_braking(input, health, c.commanded_yaw_moment_nm, out);
     }
 
     /// The car's motion relative to the road, as measured this cycle.
@@ -351,6 +359,14 @@ impl Aes {
             (false, true) => Some(ControlMode::Braking),
             (false, false) => None,
         };
+        // The stabilisation is the end of the evasion (its braking, the
+        // request the forces carry).
+        out.deceleration_request_mps2 = c.deceleration_mps2;
+        out.intervention = if c.deceleration_mps2 > 0.0 {
+            crate::policy::Intervention::EvadingWithBraking
+        } else {
+            crate::policy::Intervention::Evading
+        };
     }
 
     /// Plans, evaluates and selects from the ego's current state, in the
@@ -402,7 +418,7 @@ impl Aes {
 
     /// Time to collision of the no-intervention path from the ego's current
     /// state (constant speed and curvature), against `targets_in_road`.
-    fn ttc_now(&self, input: &StepInput) -> f64 {
+    pub(super) fn ttc_now(&self, input: &StepInput) -> f64 {
         time_to_collision_s(
             &self.config.vehicle,
             &self.config.tuning,
