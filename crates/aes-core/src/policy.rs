@@ -38,8 +38,13 @@
 //! boundary: braking changes the assessment it was started by) until the
 //! threat is gone: the no-intervention path at max(v, `min_speed_mps`) is
 //! collision free (a stopped car in front keeps the brake applied at
-//! standstill), or until the driver overrides the brakes, the function is
-//! switched off, or an evasion starts.
+//! standstill) for `tuning.brake_release_time_s` without a break, or until
+//! the driver overrides the brakes, the function is switched off, or an
+//! evasion starts. The release time: the no-intervention path is a
+//! constant-curvature prediction, and a car braking hard in a curve (its
+//! yaw rate changing with the speed) can make it miss the obstacle for a
+//! few cycles; releasing there and braking again later loses the stop an
+//! AEB holding its brakes makes.
 
 use crate::braking::BrakingAssessment;
 use crate::trigger::TriggerDecision;
@@ -110,10 +115,13 @@ pub fn gate_trigger(
 
 /// The memory of the longitudinal branch: whether braking was started and
 /// is held.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct BrakingLatch {
     /// The brakes are applied at full capability (held, module docs).
     pub braking: bool,
+    /// While braking: the time the threat has been gone without a break,
+    /// s (0 while there is one).
+    pub clear_for_s: f64,
 }
 
 /// The facts of one cycle the longitudinal branch decides on.
@@ -144,6 +152,11 @@ pub struct LongitudinalInput {
     pub evasion_aborted: bool,
     /// The driver overrides the brakes (accelerator, kick-down).
     pub driver_brake_override: bool,
+    /// Time since the previous cycle, s (> 0; the cycle period).
+    pub dt_s: f64,
+    /// How long the threat must be gone before held braking is released,
+    /// s (`tuning.brake_release_time_s`).
+    pub release_time_s: f64,
 }
 
 /// The longitudinal decision of one cycle.
@@ -173,12 +186,24 @@ pub fn decide_longitudinal(
         warn_to_brake: false,
     };
     if !input.enabled || input.driver_brake_override || input.evading {
-        latch.braking = false;
+        *latch = BrakingLatch::default();
         return decision;
     }
     if input.fresh {
         if latch.braking && !input.threat_at_floor_speed {
-            latch.braking = false;
+            let dt = if input.dt_s.is_finite() && input.dt_s > 0.0 {
+                input.dt_s
+            } else {
+                0.0
+            };
+            latch.clear_for_s += dt;
+            // `!(a < b)`: a NaN release time releases at once, never holds
+            // the brakes for ever.
+            if !(latch.clear_for_s < input.release_time_s) {
+                *latch = BrakingLatch::default();
+            }
+        } else {
+            latch.clear_for_s = 0.0;
         }
         let cannot_avoid = input.threat && !a.braking_avoids();
         let last_moment = input.threat && !a.braking_can_wait();
@@ -228,6 +253,8 @@ mod tests {
             evading: false,
             evasion_aborted: false,
             driver_brake_override: false,
+            dt_s: 0.01,
+            release_time_s: 0.0,
         }
     }
 
@@ -344,10 +371,51 @@ mod tests {
         assert!(!latch.braking);
     }
 
+    /// A release time holds the brakes through a short break of the threat
+    /// (the constant-curvature prediction missing the obstacle for a few
+    /// cycles) and releases once the threat has been gone for that long.
+    #[test]
+    fn the_brakes_are_released_only_after_the_threat_is_gone_for_the_release_time() {
+        let mut latch = BrakingLatch::default();
+        let mut i = input(InterventionPolicy::BrakeFirst, true, false);
+        i.release_time_s = 0.5;
+        assert!(decide_longitudinal(&mut latch, &i).braking);
+        let threat = |i: &mut LongitudinalInput, on: bool| {
+            i.threat = on;
+            i.threat_at_floor_speed = on;
+        };
+        // Gone for 0.3 s, back: held throughout, and the clock restarts.
+        threat(&mut i, false);
+        for _ in 0..30 {
+            assert!(decide_longitudinal(&mut latch, &i).braking);
+        }
+        threat(&mut i, true);
+        assert!(decide_longitudinal(&mut latch, &i).braking);
+        assert_eq!(latch.clear_for_s, 0.0);
+        // Gone for good: held for 0.5 s (49 cycles of 0.01 s, rounding
+        // aside), released at the 50th or 51st.
+        threat(&mut i, false);
+        let released = (1..=60)
+            .find(|_| !decide_longitudinal(&mut latch, &i).braking)
+            .unwrap();
+        assert!((50..=51).contains(&released), "{released}");
+        assert_eq!(latch, BrakingLatch::default());
+        // A NaN release time never holds the brakes for ever.
+        let mut latch = BrakingLatch::default();
+        let mut i = input(InterventionPolicy::BrakeFirst, true, false);
+        i.release_time_s = f64::NAN;
+        assert!(decide_longitudinal(&mut latch, &i).braking);
+        threat(&mut i, false);
+        assert!(!decide_longitudinal(&mut latch, &i).braking);
+    }
+
     #[test]
     fn overrides_evasion_and_switch_off_release_the_brakes() {
         for change in 0..4 {
-            let mut latch = BrakingLatch { braking: true };
+            let mut latch = BrakingLatch {
+                braking: true,
+                clear_for_s: 0.0,
+            };
             let mut i = input(InterventionPolicy::BrakeFirst, false, false);
             match change {
                 0 => i.driver_brake_override = true,

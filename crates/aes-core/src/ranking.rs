@@ -340,7 +340,15 @@ pub fn evaluate_paths(
         for tracked in targets.iter() {
             // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
             // stops early.
-            if buffer.push(TargetInstant::new(tracked, t, h)).is_err() {
+            if buffer
+                .push(TargetInstant::new(
+                    tracked,
+                    t,
+                    h,
+                    tuning.target_heading_uncertainty_rad,
+                ))
+                .is_err()
+            {
                 break;
             }
         }

@@ -115,6 +115,31 @@ pub struct Tuning {
     /// AEB baseline's TTC margin).
     #[serde(default = "default_brake_margin_s")]
     pub brake_margin_s: f64,
+    /// How long the threat must be gone before braking the AES holds is
+    /// released, s ([`crate::policy`]). Optional in a file (default 1 s: an
+    /// AEB holds its brakes to standstill; the AES releases earlier only
+    /// when the threat has been gone for longer than the transient misses
+    /// of the constant-curvature prediction of a car braking in a curve,
+    /// 0.66 s at 100 km/h on R 300 m, μ 1.2, in `safety_families.rs`).
+    #[serde(default = "default_brake_release_time_s")]
+    pub brake_release_time_s: f64,
+
+    // ---- prediction uncertainty (rejection and monitoring of evasive paths) ----
+    /// Heading uncertainty ε of a moving target's prediction, rad: the
+    /// checks of an evasive path widen each target's box by v·τ·tan ε per
+    /// side ([`crate::collision::path_check`]). Optional in a file
+    /// (default 0.05 rad ≈ 3°: three times the heading noise σ_v/v of a
+    /// car at 20 m/s tracked with σ_v ≈ 0.3 m/s).
+    #[serde(default = "default_target_heading_uncertainty_rad")]
+    pub target_heading_uncertainty_rad: f64,
+}
+
+fn default_brake_release_time_s() -> f64 {
+    1.0
+}
+
+fn default_target_heading_uncertainty_rad() -> f64 {
+    0.05
 }
 
 fn default_brake_margin_s() -> f64 {
@@ -206,6 +231,8 @@ impl Tuning {
             combined_brake_share: 0.5,
             intervention_policy: InterventionPolicy::BrakeFirst,
             brake_margin_s: default_brake_margin_s(),
+            brake_release_time_s: default_brake_release_time_s(),
+            target_heading_uncertainty_rad: default_target_heading_uncertainty_rad(),
         }
     }
 
@@ -426,6 +453,20 @@ impl Tuning {
             0.0,
             2.0,
             "must be in [0, 2] s",
+        )?;
+        check_range(
+            "brake_release_time_s",
+            self.brake_release_time_s,
+            0.0,
+            5.0,
+            "must be in [0, 5] s",
+        )?;
+        check_range(
+            "target_heading_uncertainty_rad",
+            self.target_heading_uncertainty_rad,
+            0.0,
+            0.5,
+            "must be in [0, 0.5] rad",
         )?;
         Ok(())
     }

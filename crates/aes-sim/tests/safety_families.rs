@@ -201,22 +201,13 @@ pub fn run_point(p: &Point) -> Outcome {
 /// throughout, hits at 14 m/s. Each is reported; a listed point that holds
 /// is reported too (the assertions must hold for every point by the end of
 /// the issue).
-const KNOWN: &[(f64, Target, f64, f64, &str)] = &[
-    (
-        70.0,
-        Target::StoppedCar,
-        0.7,
-        0.0,
-        "path at the friction limit not tracked",
-    ),
-    (
-        70.0,
-        Target::Object,
-        0.7,
-        1.0 / 300.0,
-        "path at the friction limit not tracked",
-    ),
-];
+const KNOWN: &[(f64, Target, f64, f64, &str)] = &[(
+    70.0,
+    Target::StoppedCar,
+    0.7,
+    0.0,
+    "path at the friction limit not tracked",
+)];
 
 fn known(p: &Point) -> Option<&'static str> {
     KNOWN

@@ -43,6 +43,23 @@
 //! along that path and the targets are the current measurements, expressed
 //! in the path's frame.
 //!
+//! # Prediction uncertainty of moving targets
+//! A target's heading is known only to within ε =
+//! `tuning.target_heading_uncertainty_rad` (the tracker's velocity noise,
+//! a driver's small corrections): predicted over τ at speed v, its true
+//! position can lie up to v·τ·tan ε to either side of the prediction. The
+//! checks that decide whether an **evasive path** may be driven (the
+//! rejection of a new plan, [`check_path_until`] and the batched
+//! [`crate::ranking`], and the monitoring, [`check_path_monitored`]) widen
+//! each target's box by that much per side at every sample (τ plus the
+//! sample's half window), so that a path passing an oncoming car within
+//! its prediction error is not accepted. The no-intervention and braked
+//! paths of the trigger and of the braking assessment ([`check_path`]) use
+//! the nominal prediction: widening there would only move the warning and
+//! the braking earlier (false interventions), not make an evasion safer.
+//! The widening grows with τ, so the monitoring (τ from now) never needs
+//! more room than the check that accepted the path (τ from the trigger).
+//!
 //! # Proximity
 //! At every collision-free sample the exact distance between the bare body
 //! (no margin, no growth) and the nearest target box at that instant is
@@ -310,20 +327,48 @@ pub(crate) struct TargetInstant {
 }
 
 impl TargetInstant {
-    /// `tracked` at prediction time `tau_s`, grown over ±`half_window_s`.
+    /// `tracked` at prediction time `tau_s`, grown over ±`half_window_s`,
+    /// and widened by its prediction uncertainty for a heading known to
+    /// within `heading_uncertainty_rad` ([`heading_uncertainty_widening_m`];
+    /// 0 for the nominal prediction).
     pub(crate) fn new(
         tracked: &crate::target::TrackedTarget,
         tau_s: f64,
         half_window_s: f64,
+        heading_uncertainty_rad: f64,
     ) -> Self {
         let pose = tracked.pose_at(tau_s);
         let bound = tracked.motion_bound(tau_s - half_window_s, tau_s + half_window_s);
-        let growth = swept_growth(&bound, pose.half_length_m, pose.half_width_m, half_window_s);
+        let mut growth = swept_growth(&bound, pose.half_length_m, pose.half_width_m, half_window_s);
+        growth.lateral_m += heading_uncertainty_widening_m(
+            bound.speed_mps,
+            tau_s + half_window_s,
+            heading_uncertainty_rad,
+        );
         Self {
             pose,
             grown: PreparedObb::new(grown(&pose, &growth)),
             radius_m: PreparedObb::new(pose).circumscribed().radius_m,
         }
+    }
+}
+
+/// Lateral widening per side of a target box for a heading known to within
+/// ε = `heading_uncertainty_rad`, predicted `tau_s` ahead at up to
+/// `speed_mps`: w = v·τ·tan ε, m (0 for τ ≤ 0, ε ≤ 0 or non-finite
+/// inputs). See the module docs.
+#[must_use]
+pub fn heading_uncertainty_widening_m(
+    speed_mps: f64,
+    tau_s: f64,
+    heading_uncertainty_rad: f64,
+) -> f64 {
+    let (sin, cos) = crate::math::sin_cos(heading_uncertainty_rad);
+    let w = abs(speed_mps) * tau_s * sin / cos;
+    if w.is_finite() && w > 0.0 && heading_uncertainty_rad > 0.0 {
+        w
+    } else {
+        0.0
     }
 }
 
@@ -428,13 +473,13 @@ pub fn check_path(
     targets: &TargetSet,
     start_time_s: f64,
 ) -> PathCollision {
-    check_path_until(
+    check_path_span(
         path,
         vehicle,
         tuning,
         targets,
-        start_time_s,
-        path.duration_s(),
+        (start_time_s, path.duration_s()),
+        0.0,
     )
 }
 
@@ -453,6 +498,10 @@ pub fn check_end_time_s(path: &Path, tuning: &Tuning) -> f64 {
 /// [`check_path`] from `start_time_s` to `end_time_s` (a non-finite or
 /// negative end is 0; the start is clamped to [0, end]); after t9 the path
 /// is its extrapolation along the end lane ([`Path::sample_at`]).
+///
+/// This is the check of an evasive path: the targets' boxes are widened by
+/// their prediction uncertainty (`tuning.target_heading_uncertainty_rad`,
+/// module docs).
 #[must_use]
 pub fn check_path_until(
     path: &Path,
@@ -461,6 +510,26 @@ pub fn check_path_until(
     targets: &TargetSet,
     start_time_s: f64,
     end_time_s: f64,
+) -> PathCollision {
+    check_path_span(
+        path,
+        vehicle,
+        tuning,
+        targets,
+        (start_time_s, end_time_s),
+        tuning.target_heading_uncertainty_rad,
+    )
+}
+
+/// [`check_path_until`] over (start, end) with the targets widened for a
+/// heading uncertainty `heading_uncertainty_rad` (0: nominal prediction).
+fn check_path_span(
+    path: &Path,
+    vehicle: &Vehicle,
+    tuning: &Tuning,
+    targets: &TargetSet,
+    (start_time_s, end_time_s): (f64, f64),
+    heading_uncertainty_rad: f64,
 ) -> PathCollision {
     let end = if end_time_s.is_finite() && end_time_s > 0.0 {
         end_time_s
@@ -490,7 +559,10 @@ pub fn check_path_until(
         for tracked in targets.iter() {
             // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
             // stops early.
-            if instants.push(TargetInstant::new(tracked, tau, h)).is_err() {
+            if instants
+                .push(TargetInstant::new(tracked, tau, h, heading_uncertainty_rad))
+                .is_err()
+            {
                 break;
             }
         }
@@ -588,7 +660,15 @@ pub fn check_path_monitored(
         for tracked in targets.iter() {
             // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
             // stops early.
-            if instants.push(TargetInstant::new(tracked, tau, h)).is_err() {
+            if instants
+                .push(TargetInstant::new(
+                    tracked,
+                    tau,
+                    h,
+                    tuning.target_heading_uncertainty_rad,
+                ))
+                .is_err()
+            {
                 break;
             }
         }
