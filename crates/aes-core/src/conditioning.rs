@@ -155,14 +155,32 @@ impl PlausibilityLimits {
     /// points within these limits.
     #[must_use]
     pub fn target_is_plausible(&self, tracked: &TrackedTarget) -> bool {
+        self.implausible_field(tracked).is_none()
+    }
+
+    /// The first field of a (validated, hence finite) target beyond these
+    /// limits (`heading_rad`, `speed_mps`, `yaw_rate_radps`, `accel_mps2`,
+    /// `length_m`, `width_m`, `trajectory`), or `None` when it is plausible.
+    #[must_use]
+    pub fn implausible_field(&self, tracked: &TrackedTarget) -> Option<&'static str> {
         let t = tracked.target();
         let within = |x: f64, limit: f64| abs(x) <= limit;
-        let state_ok = within(t.heading_rad, self.max_heading_rad)
-            && within(t.speed_mps, self.max_target_speed_mps)
-            && within(t.yaw_rate_radps, self.max_target_yaw_rate_radps)
-            && within(t.accel_mps2, self.max_target_accel_mps2)
-            && within(t.length_m, self.max_target_size_m)
-            && within(t.width_m, self.max_target_size_m);
+        for (field, value, limit) in [
+            ("heading_rad", t.heading_rad, self.max_heading_rad),
+            ("speed_mps", t.speed_mps, self.max_target_speed_mps),
+            (
+                "yaw_rate_radps",
+                t.yaw_rate_radps,
+                self.max_target_yaw_rate_radps,
+            ),
+            ("accel_mps2", t.accel_mps2, self.max_target_accel_mps2),
+            ("length_m", t.length_m, self.max_target_size_m),
+            ("width_m", t.width_m, self.max_target_size_m),
+        ] {
+            if !within(value, limit) {
+                return Some(field);
+            }
+        }
         let prediction_ok = match tracked.prediction() {
             Prediction::Ctra => true,
             Prediction::Trajectory(trajectory) => trajectory.points().iter().all(|p| {
@@ -172,8 +190,30 @@ impl PlausibilityLimits {
                     && within(p.y_m, self.max_trajectory_extent)
             }),
         };
-        state_ok && prediction_ok
+        if prediction_ok {
+            None
+        } else {
+            Some("trajectory")
+        }
     }
+}
+
+/// Checks a prediction or sampling time (a target's `pose_at`, a path's
+/// `sample_at`): finite with |time_s| ≤ [`MAX_TRAJECTORY_EXTENT`] s, the
+/// bound on the times of an explicit trajectory. Within it, a plausible
+/// target (≤ [`MAX_TARGET_SPEED_MPS`]) or a path moves at most 1e6 m, so
+/// every predicted position is finite.
+///
+/// # Errors
+/// [`AesError::NonFinite`] / [`AesError::OutOfRange`] naming `time_s`.
+pub fn check_prediction_time(time_s: f64) -> Result<f64, AesError> {
+    check_range(
+        "time_s",
+        time_s,
+        -MAX_TRAJECTORY_EXTENT,
+        MAX_TRAJECTORY_EXTENT,
+        "must be in [-1e4, 1e4] s",
+    )
 }
 
 /// Whether a (validated, hence finite) target is physically plausible under

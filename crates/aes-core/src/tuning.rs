@@ -318,15 +318,7 @@ impl Tuning {
             "must be in [0, 10] s",
         )?;
         check_positive("max_target_range_m", self.max_target_range_m)?;
-        for p in self.controller_poles_per_s {
-            check_finite("controller_poles_per_s", p)?;
-            if !(-100.0..=-0.01).contains(&p) {
-                return Err(AesError::OutOfRange {
-                    field: "controller_poles_per_s",
-                    expected: "poles must be real and in [-100, -0.01] 1/s",
-                });
-            }
-        }
+        check_controller_poles(self.controller_poles_per_s)?;
         check_range(
             "brake_split_front",
             self.brake_split_front,
@@ -387,6 +379,28 @@ impl Tuning {
             Ok(n)
         }
     }
+}
+
+/// Checks two freely placed closed-loop poles (field
+/// `controller_poles_per_s`): real and in [-100, -0.01] 1/s, the range in
+/// which the gains of [`crate::control`] stay finite for every valid
+/// vehicle and speed (faster poles than −100 1/s ask for gains far beyond
+/// any actuator; slower than −0.01 1/s never settle within a manoeuvre).
+///
+/// # Errors
+/// [`AesError::NonFinite`] / [`AesError::OutOfRange`] naming
+/// `controller_poles_per_s`.
+pub fn check_controller_poles(poles_per_s: [f64; 2]) -> Result<(), AesError> {
+    for p in poles_per_s {
+        check_finite("controller_poles_per_s", p)?;
+        if !(-100.0..=-0.01).contains(&p) {
+            return Err(AesError::OutOfRange {
+                field: "controller_poles_per_s",
+                expected: "poles must be real and in [-100, -0.01] 1/s",
+            });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

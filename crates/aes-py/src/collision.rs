@@ -5,7 +5,10 @@
 //! [`BoxPose`]s while the GIL is held (no copy: a pair's check costs less
 //! than copying it out).
 
-use aes_core::collision::{distance_obb_obb, intersection_test_box_pose, BoxPose};
+use aes_core::collision::{
+    distance_obb_obb, intersection_test_box_pose, BoxPose, MAX_BOX_COORDINATE_M, MAX_BOX_SIZE_M,
+};
+use aes_core::conditioning::MAX_HEADING_RAD;
 use numpy::{PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
@@ -16,27 +19,49 @@ const COLUMNS: [&str; 5] = ["cx", "cy", "heading", "length", "width"];
 
 const EXPECTED: &str = "an array-like of shape (N, 5): (cx, cy, heading, length, width)";
 
-/// Checks one value of row `row_index`: finite, and ≥ 0 for the sizes.
+/// Whether value `x` of column `column` is within the plausibility bounds
+/// of the box queries (documented in [`aes_core::collision`]): |cx|, |cy| ≤
+/// [`MAX_BOX_COORDINATE_M`], |heading| ≤ [`MAX_HEADING_RAD`] (the core's
+/// bound for a target's heading), 0 ≤ length, width ≤ [`MAX_BOX_SIZE_M`].
+/// NaN is outside every bound.
+fn within_bounds(column: usize, x: f64) -> bool {
+    match column {
+        0 | 1 => x.abs() <= MAX_BOX_COORDINATE_M,
+        2 => x.abs() <= MAX_HEADING_RAD,
+        _ => (0.0..=MAX_BOX_SIZE_M).contains(&x),
+    }
+}
+
+/// Checks one value of row `row_index` against [`within_bounds`].
 fn check_value(field: &str, row_index: usize, column: usize, x: f64) -> PyResult<()> {
-    let size = column >= 3;
-    if x.is_finite() && (!size || x >= 0.0) {
+    if within_bounds(column, x) {
         return Ok(());
     }
-    let rule = if size { "finite and >= 0" } else { "finite" };
     let name = COLUMNS.get(column).copied().unwrap_or("?");
+    let rule = match column {
+        0 | 1 => format!("finite with |{name}| <= {MAX_BOX_COORDINATE_M:e} m"),
+        2 => format!("finite with |{name}| <= {MAX_HEADING_RAD:e} rad"),
+        _ => format!("finite and in [0, {MAX_BOX_SIZE_M:e}] m"),
+    };
     Err(input_error(
         field,
-        &format!("row {row_index}, column {column} ({name}): must be {rule}, got {x:?}"),
+        &format!(
+            "row {row_index}, column {column} ({name}): must be {rule}, got {}",
+            aes_sim::error::display_number(x)
+        ),
         None,
     ))
 }
 
 /// One (N, 5) argument as a C-ordered float64 array, every row validated
-/// (finite values, sizes ≥ 0).
+/// ([`within_bounds`]). Only real numeric arrays are read: complex, string,
+/// object-of-non-numbers and masked arrays are refused (their imaginary part,
+/// text or mask would otherwise be dropped silently).
 fn boxes_arg<'py>(field: &str, obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray2<'py, f64>> {
     let numpy = obj.py().import("numpy")?;
+    let real = crate::convert::real_array_like(field, &numpy, obj, EXPECTED)?;
     let array = numpy
-        .call_method1("ascontiguousarray", (obj, "float64"))
+        .call_method1("ascontiguousarray", (&real, "float64"))
         .map_err(|_| type_error(field, EXPECTED, obj))?;
     let array: PyReadonlyArray2<'py, f64> = array
         .extract()
@@ -52,13 +77,10 @@ fn boxes_arg<'py>(field: &str, obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyAr
         .chunks_exact(COLUMNS.len())
         .enumerate()
     {
-        let ok = row.iter().enumerate().all(|(column, x)| {
-            if column >= 3 {
-                x.is_finite() && *x >= 0.0
-            } else {
-                x.is_finite()
-            }
-        });
+        let ok = row
+            .iter()
+            .enumerate()
+            .all(|(column, &x)| within_bounds(column, x));
         if !ok {
             for (column, &x) in row.iter().enumerate() {
                 check_value(field, row_index, column, x)?;
@@ -95,6 +117,20 @@ const MIN_PAIRS_PER_THREAD: usize = 8192;
 
 /// Most threads a batch uses.
 const MAX_THREADS: usize = 16;
+
+/// The `threads` argument: None, or an `int` (not `bool`, not `float`) ≥ 1
+/// (`TypeError` / `InputError` naming `threads` otherwise).
+fn threads_arg(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    let max = i64::try_from(MAX_THREADS_ACCEPTED).unwrap_or(i64::MAX);
+    let t = crate::convert::integer("threads", obj, 1, max)?;
+    Ok(Some(usize::try_from(t).unwrap_or(1)))
+}
+
+/// Largest `threads` accepted (more are capped at [`MAX_THREADS`]).
+const MAX_THREADS_ACCEPTED: usize = 1 << 20;
 
 /// The thread count of a batch of `pairs` for the `threads` argument
 /// (`None`: the machine's available parallelism).
@@ -189,15 +225,23 @@ fn map_pairs<T: Send>(
 /// Args:
 ///     threads: worker threads for large batches (at least 8192 pairs per
 ///         thread; default 1, the calling thread, which keeps the GIL);
-///         None uses the machine's available parallelism. The answers do
-///         not depend on it.
+///         None uses the machine's available parallelism. An ``int`` >= 1
+///         (``bool`` and ``float`` are refused). The answers do not depend
+///         on it.
+///
+/// Bounds: |cx|, |cy| <= 1e6 m, |heading| <= 1e6 rad, 0 <= length,
+/// width <= 1e4 m (``aes_core::collision::MAX_BOX_COORDINATE_M``,
+/// ``MAX_BOX_SIZE_M``): within them both queries are exact to 1.5 nm and
+/// agree (``obb_distance`` is 0 exactly where ``obb_intersects`` is True).
+/// Only real numeric arrays are accepted (not complex, string or masked).
 ///
 /// Raises:
 ///     InputError: a shape other than (N, 5), row counts that differ (and
-///         neither is 1), a non-finite value, a negative size, or
-///         ``threads`` < 1; the message names the row and column (or the
+///         neither is 1), a value that is not finite or outside the bounds,
+///         or ``threads`` < 1; the message names the row and column (or the
 ///         argument).
-///     TypeError: an argument that is not array-like.
+///     TypeError: an argument that is not a real array-like (complex,
+///         string, masked), or a ``threads`` that is not an int.
 #[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (boxes_a, boxes_b, *, threads = Some(1)), text_signature = "(boxes_a, boxes_b, *, threads=1)")]
@@ -208,6 +252,8 @@ pub fn obb_intersects<'py>(
     boxes_a: &Bound<'py, PyAny>,
     #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
     boxes_b: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = threads_arg)]
+    #[gen_stub(override_type(type_repr = "builtins.int | None", imports = ("builtins",)))]
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyArray1<bool>>> {
     let hits = map_pairs(boxes_a, boxes_b, threads, intersection_test_box_pose)?;
@@ -225,6 +271,8 @@ pub fn obb_distance<'py>(
     boxes_a: &Bound<'py, PyAny>,
     #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
     boxes_b: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = threads_arg)]
+    #[gen_stub(override_type(type_repr = "builtins.int | None", imports = ("builtins",)))]
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let distances = map_pairs(boxes_a, boxes_b, threads, |p, q| {

@@ -10,7 +10,8 @@ use aes_core::control::{
     allocate_brakes as core_allocate_brakes, feedforward as core_feedforward,
     lateral_gains as core_lateral_gains, wheel_force_limits_n, ControlMode,
 };
-use aes_core::error::{check_finite, check_non_negative};
+use aes_core::error::{check_finite, check_non_negative, check_range};
+use aes_core::limits::{MAX_SPEED_MPS, SPEED_RANGE_EXPECTED};
 use aes_core::{Tuning, Vehicle};
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
@@ -53,8 +54,8 @@ fn poles_arg(obj: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
 ///         s·a·C_f with s = ``combined_brake_share`` ∈ [0, 1]).
 ///
 /// Raises:
-///     InputError: ``speed_mps`` not > 0, a pole not finite and < 0
-///         (``poles``), ``combined_brake_share`` outside [0, 1], an unknown
+///     InputError: ``speed_mps`` not > 0, a pole outside Tuning's range
+///         [-100, -0.01] 1/s (``poles``), ``combined_brake_share`` outside [0, 1], an unknown
 ///         ``mode``.
 #[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
@@ -73,6 +74,9 @@ pub fn lateral_gains<'py>(
     mode: ControlMode,
     #[pyo3(from_py_with = convert::combined_brake_share)] combined_brake_share: f64,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    // Tuning's range of the poles, so that the gains cannot overflow.
+    aes_core::tuning::check_controller_poles(poles)
+        .map_err(|e| core_error_renamed(e, &[("controller_poles_per_s", "poles")]))?;
     let k = core_lateral_gains(&vehicle, speed_mps, poles, mode, combined_brake_share)
         .map_err(|e| core_error_renamed(e, &[("controller_poles_per_s", "poles")]))?;
     let flat: Vec<f64> = k.iter().flatten().copied().collect();
@@ -89,7 +93,8 @@ pub fn lateral_gains<'py>(
 /// C_r)·((l + K_us·u²)·κ − δ) so that the steady yaw rate is u·κ.
 ///
 /// Raises:
-///     InputError: ``speed_mps`` < 0 or a non-finite argument.
+///     InputError: ``speed_mps`` outside [0, 100] m/s (the core's speed
+///         range) or a non-finite argument.
 #[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (vehicle, *, speed_mps, curvature_per_m, mode, steering_angle_rad = 0.0))]
@@ -105,6 +110,15 @@ pub fn feedforward(
     #[pyo3(from_py_with = convert::steering_angle_rad)] steering_angle_rad: f64,
 ) -> PyResult<(f64, f64)> {
     check_finite("steering_angle_rad", steering_angle_rad).map_err(core_error)?;
+    // The core's speed range (`aes_core::limits`), as for the ego state.
+    check_range(
+        "speed_mps",
+        speed_mps,
+        0.0,
+        MAX_SPEED_MPS,
+        SPEED_RANGE_EXPECTED,
+    )
+    .map_err(core_error)?;
     // The core refuses a result that overflows, naming the input.
     core_feedforward(
         &vehicle,

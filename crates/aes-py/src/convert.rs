@@ -31,6 +31,11 @@ pub fn real(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<f64> {
     if let Ok(f) = obj.cast::<PyFloat>() {
         return Ok(f.value());
     }
+    // NumPy scalars other than float64: `np.bool_` and complex ones have
+    // `__float__` (the latter dropping the imaginary part): refused.
+    if !obj.is_instance_of::<PyInt>() && !numeric_dtype(obj)? {
+        return Err(type_error(field, "a real number (int or float)", obj));
+    }
     match obj.extract::<f64>() {
         Ok(value) => Ok(value),
         Err(err) if err.is_instance_of::<PyTypeError>(obj.py()) => {
@@ -38,6 +43,58 @@ pub fn real(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<f64> {
         }
         Err(_) => Err(input_error(field, "must be a finite real number", None)),
     }
+}
+
+/// Whether `obj` has no `dtype` (not a NumPy object) or a real numeric one
+/// (kind `i`, `u` or `f`: not bool, complex, string, object, ...).
+fn numeric_dtype(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
+    let Ok(dtype) = obj.getattr("dtype") else {
+        return Ok(true);
+    };
+    let kind = dtype
+        .getattr("kind")
+        .and_then(|k| k.extract::<String>())
+        .unwrap_or_default();
+    Ok(matches!(kind.as_str(), "i" | "u" | "f"))
+}
+
+/// `obj` as a NumPy array (`numpy.asarray`, no copy for an array) when it
+/// holds real numbers: masked arrays (whose mask would be dropped) and
+/// arrays of another kind than int/uint/float (bool, complex — whose
+/// imaginary part would be dropped —, strings — which would be parsed —,
+/// objects) are a `TypeError` naming `field`.
+///
+/// # Errors
+/// `TypeError` as above or when `obj` is not array-like.
+pub fn real_array_like<'py>(
+    field: &str,
+    numpy: &Bound<'py, PyModule>,
+    obj: &Bound<'py, PyAny>,
+    expected: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let masked = numpy.getattr("ma")?.getattr("MaskedArray")?;
+    if obj.is_instance(&masked)? {
+        return Err(type_error(
+            field,
+            &format!("{expected}, not a masked array (fill or compress it first)"),
+            obj,
+        ));
+    }
+    let array = numpy
+        .call_method1("asarray", (obj,))
+        .map_err(|_| type_error(field, expected, obj))?;
+    if !numeric_dtype(&array)? {
+        let dtype = array
+            .getattr("dtype")
+            .and_then(|d| d.str().map(|s| s.to_string()))
+            .unwrap_or_default();
+        return Err(type_error(
+            field,
+            &format!("{expected} of real numbers (got dtype {dtype})"),
+            obj,
+        ));
+    }
+    Ok(array)
 }
 
 /// An integer in `[lo, hi]`: `int` (not `bool`) or anything with

@@ -6,6 +6,7 @@
 
 use aes_core::drivable::DrivableSpace;
 use aes_core::geometry::Obb;
+use aes_core::AesError;
 use pyo3::prelude::*;
 
 use crate::convert;
@@ -106,7 +107,13 @@ py_record! {
                 length_m,
                 road_curvature_per_m,
             )
-            .map_err(core_error)?;
+            .map_err(|e| match e {
+                AesError::CapacityExceeded {
+                    what: "drivable_strips",
+                    capacity,
+                } => strip_capacity_error(left_limit_m, right_limit_m, strip_width_m, capacity),
+                other => core_error(other),
+            })?;
             Ok(Self {
                 inner,
                 heading_to_road_rad,
@@ -201,4 +208,23 @@ pub fn drivable_arg<'a, 'py>(
 ) -> PyResult<&'a Bound<'py, PyDrivableSpace>> {
     obj.cast::<PyDrivableSpace>()
         .map_err(|_| type_error("drivable", "an aes.DrivableSpace", obj))
+}
+
+/// The error of too many strips, naming the limits, the strip width and the
+/// capacity (rather than the core's internal name `drivable_strips`).
+fn strip_capacity_error(left_m: f64, right_m: f64, strip_width_m: f64, capacity: usize) -> PyErr {
+    use aes_sim::error::display_number as n;
+    crate::error::input_error(
+        "strip_width_m",
+        &format!(
+            "left_limit_m - right_limit_m = {} - ({}) m in strips of {} m needs more than \
+             the capacity of {capacity} strips: widen strip_width_m to at least {} m or \
+             narrow the limits",
+            n(left_m),
+            n(right_m),
+            n(strip_width_m),
+            n((left_m - right_m) / capacity as f64)
+        ),
+        None,
+    )
 }

@@ -28,6 +28,7 @@ mod control;
 mod convert;
 mod drivable;
 mod error;
+mod numpy_api;
 mod path;
 mod planner;
 mod ranking;
@@ -65,6 +66,8 @@ pub fn stub_info() -> pyo3_stub_gen::Result<pyo3_stub_gen::StubInfo> {
 /// The compiled core of the `aes` Python package.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // Before anything converts an array: no NumPy call below can panic.
+    numpy_api::load(m.py())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("InputError", m.py().get_type::<error::InputError>())?;
     m.add_class::<vehicle::PyVehicle>()?;

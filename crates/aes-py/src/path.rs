@@ -190,15 +190,18 @@ impl PyPath {
     }
 
     /// The path state at one time (clamped to ≥ 0), as samples of length 1.
+    ///
+    /// Raises:
+    ///     InputError: ``time_s`` not finite or beyond ±1e4 s (the core's
+    ///         bound on prediction times; after t9 the path goes on at its
+    ///         final speed, so every sample within it is finite).
     #[pyo3(signature = (time_s))]
     fn sample_at(
         &self,
         py: Python<'_>,
         #[pyo3(from_py_with = convert::time_s)] time_s: f64,
     ) -> PyResult<PyPathSamples> {
-        if !time_s.is_finite() {
-            return Err(core_error(AesError::NonFinite { field: "time_s" }));
-        }
+        aes_core::conditioning::check_prediction_time(time_s).map_err(core_error)?;
         let sample = self.inner.sample_at(time_s);
         PyPathSamples::new(py, &self.inner, &[sample], 0.0)
     }
@@ -225,8 +228,9 @@ impl PyPath {
 fn breakpoint_rows(obj: &Bound<'_, PyAny>) -> PyResult<[Breakpoint; BREAKPOINTS]> {
     const EXPECTED: &str = "an array-like of shape (10, 3): (t_s, curvature_per_m, speed_mps)";
     let numpy = obj.py().import("numpy")?;
+    let real = crate::convert::real_array_like("breakpoints", &numpy, obj, EXPECTED)?;
     let array = numpy
-        .call_method1("asarray", (obj, "float64"))
+        .call_method1("asarray", (&real, "float64"))
         .map_err(|_| type_error("breakpoints", EXPECTED, obj))?;
     let array: PyReadonlyArray2<'_, f64> = array
         .extract()

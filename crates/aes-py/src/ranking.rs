@@ -17,7 +17,7 @@ use crate::drivable::drivable_arg;
 use crate::error::type_error;
 use crate::path::PyPath;
 use crate::record::py_record;
-use crate::target::target_set;
+use crate::target::plausible_target_set;
 
 /// The word of a reject reason (`aes_core::vocab`).
 pub fn reason_name(reason: RejectReason) -> &'static str {
@@ -122,6 +122,8 @@ fn paths_arg(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Path>> {
 /// ``tuning.safety_margin_m``, conservative between the coarse samples of
 /// ``tuning.coarse_dt_s``), then the cost. Paths, target poses and the
 /// drivable space share one frame: the road-aligned frame at the paths' t0.
+/// Targets beyond the core's plausibility limits (a perception fault, e.g. a
+/// 1e308 m/s target) are ignored, by the rule ``Aes.step`` drops them by.
 /// Runs without the GIL.
 ///
 /// Raises:
@@ -149,7 +151,8 @@ pub fn evaluate_paths(
     >,
 ) -> PyResult<Vec<PyPathEvaluation>> {
     let paths = paths_arg(paths)?;
-    let targets: Box<TargetSet> = target_set("targets", targets)?;
+    // The rule of `Aes.step`: implausible targets are dropped.
+    let targets: Box<TargetSet> = plausible_target_set("targets", targets)?;
     let drivable: &DrivableSpace = &drivable_arg(drivable)?.get().inner;
     // The core's `evaluate_paths` (into a heapless buffer) is this loop; its
     // capacity `MAX_PATHS` is enforced by `paths_arg`.

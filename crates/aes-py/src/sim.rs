@@ -36,8 +36,8 @@ use aes_sim::metrics::RunMetrics;
 use aes_sim::results::Collision;
 use aes_sim::scenario::toml_with_control_mode;
 use aes_sim::{
-    catalog, run, AebBaseline, AesRecorder, NoIntervention, PlanSnapshot, Scenario, SimError,
-    SimResult,
+    catalog, AebBaseline, AesRecorder, Controller, NoIntervention, PlanSnapshot, Scenario,
+    SimResult, Simulation,
 };
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -622,8 +622,51 @@ fn scenario_arg(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
         .map_err(|_| type_error("scenario", "an aes.Scenario", obj))
 }
 
+/// Simulated time between two checks for signals (Ctrl-C) during a run, s.
+///
+/// A cycle costs a few microseconds, so a chunk of 0.25 s simulated (25
+/// cycles at 100 Hz) ends well within a millisecond of wall time: Ctrl-C
+/// stops a run promptly, and the GIL is taken back only once per chunk.
+const SIGNAL_CHECK_CHUNK_S: f64 = 0.25;
+
+/// Runs `scenario` to its end with `controller`, in chunks of
+/// [`SIGNAL_CHECK_CHUNK_S`] simulated seconds with the GIL released; between
+/// chunks `Python::check_signals` raises a pending `KeyboardInterrupt` (or
+/// whatever a signal handler raises), which ends the run.
+///
+/// # Errors
+/// Scenario errors (as `aes_sim::run`); the exception of a signal handler.
+fn run_interruptible<C: Controller + Send>(
+    py: Python<'_>,
+    scenario: &Scenario,
+    controller: &mut C,
+) -> PyResult<SimResult> {
+    let mut sim = Simulation::new(scenario).map_err(|e| sim_error(&e))?;
+    sim.set_controller_name(controller.name());
+    // Whole cycles per chunk (at least one): the loop is bounded by the
+    // simulator's own cycle count, whatever the rate.
+    let cycles_per_chunk = (SIGNAL_CHECK_CHUNK_S * scenario.controller_rate_hz)
+        .ceil()
+        .clamp(1.0, 1e6) as usize;
+    while !sim.is_finished() {
+        py.detach(|| {
+            for _ in 0..cycles_per_chunk {
+                if sim.is_finished() {
+                    break;
+                }
+                sim.step(controller);
+            }
+        });
+        py.check_signals()?;
+    }
+    Ok(sim.result())
+}
+
 /// Runs ``scenario`` to its end (GIL released) with the AES, the AEB-only
 /// baseline or no intervention. Deterministic: same scenario, same bits.
+///
+/// Signals are handled every 0.25 s of simulated time: Ctrl-C stops the run
+/// and raises KeyboardInterrupt.
 #[pyo3_stub_gen::derive::gen_stub_pyfunction]
 #[pyfunction]
 #[pyo3(signature = (scenario, *, controller = "aes"))]
@@ -636,25 +679,22 @@ pub fn run_scenario(
     controller: &str,
 ) -> PyResult<PySimulationRun> {
     let controller = controller_arg(controller)?;
-    let outcome = py.detach(
-        move || -> Result<(SimResult, Vec<PlanSnapshot>, RunMetrics), SimError> {
-            let (result, plans) = match controller {
-                Which::Aes => {
-                    let mut recorder = AesRecorder::new(&scenario)?;
-                    let result = run(&scenario, &mut recorder)?;
-                    (result, recorder.into_plans())
-                }
-                Which::Aeb => {
-                    let mut aeb = AebBaseline::new(&scenario.ego.vehicle, &scenario.aeb);
-                    (run(&scenario, &mut aeb)?, Vec::new())
-                }
-                Which::None => (run(&scenario, &mut NoIntervention)?, Vec::new()),
-            };
-            let metrics = RunMetrics::of(&scenario, &result, &plans);
-            Ok((result, plans, metrics))
-        },
-    );
-    let (result, plans, metrics) = outcome.map_err(|e| sim_error(&e))?;
+    let (result, plans) = match controller {
+        Which::Aes => {
+            let mut recorder = AesRecorder::new(&scenario).map_err(|e| sim_error(&e))?;
+            let result = run_interruptible(py, &scenario, &mut recorder)?;
+            (result, recorder.into_plans())
+        }
+        Which::Aeb => {
+            let mut aeb = AebBaseline::new(&scenario.ego.vehicle, &scenario.aeb);
+            (run_interruptible(py, &scenario, &mut aeb)?, Vec::new())
+        }
+        Which::None => (
+            run_interruptible(py, &scenario, &mut NoIntervention)?,
+            Vec::new(),
+        ),
+    };
+    let metrics = RunMetrics::of(&scenario, &result, &plans);
     let mut columns = Vec::new();
     let mut arrays = Vec::new();
     for (name, column) in result.series.iter() {

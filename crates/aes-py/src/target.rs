@@ -4,6 +4,7 @@
 //! Frozen and validated when built (the core's [`Target::validate`] and
 //! [`Trajectory::new`]); `replace(**changes)` returns a validated copy.
 
+use aes_core::conditioning::{check_prediction_time, PlausibilityLimits};
 use aes_core::limits::{MAX_PREDICTED_POINTS, MAX_TARGETS};
 use aes_core::target::{Target, TargetKind, TargetSet, Trajectory, TrajectoryPoint};
 use aes_core::AesError;
@@ -220,15 +221,17 @@ py_record! {
         /// (s since the measurement; negative times hold the measured pose).
         ///
         /// Raises:
-        ///     InputError: ``time_s`` is not finite.
+        ///     InputError: ``time_s`` not finite or beyond ±1e4 s, or a target
+        ///         that ``Aes.step`` would drop as implausible (speed above
+        ///         100 m/s, size above 500 m, ...: the message names the
+        ///         field), whose prediction is not defined.
         #[pyo3(signature = (time_s))]
         fn pose_at(
             &self,
             #[pyo3(from_py_with = convert::time_s)] time_s: f64,
         ) -> PyResult<(f64, f64, f64)> {
-            if !time_s.is_finite() {
-                return Err(core_error(AesError::NonFinite { field: "time_s" }));
-            }
+            check_prediction_time(time_s).map_err(core_error)?;
+            self.check_plausible()?;
             Ok(match &self.trajectory {
                 Some(trajectory) => trajectory.pose_at(time_s),
                 None => {
@@ -271,6 +274,37 @@ py_record! {
 }
 
 impl PyTarget {
+    /// The first field beyond the core's plausibility limits
+    /// (`aes_core::conditioning::PlausibilityLimits::standard`, the rule
+    /// `Aes.step` drops targets by), or `None`.
+    fn implausible_field(&self, scratch: &mut TargetSet) -> Option<&'static str> {
+        scratch.clear();
+        if self.push_into(scratch).is_err() {
+            return None;
+        }
+        let field = scratch
+            .get(0)
+            .and_then(|t| PlausibilityLimits::standard().implausible_field(t));
+        scratch.clear();
+        field
+    }
+
+    /// `InputError` naming the first implausible field.
+    fn check_plausible(&self) -> PyResult<()> {
+        let mut scratch = Box::new(TargetSet::new());
+        match self.implausible_field(&mut scratch) {
+            None => Ok(()),
+            Some(field) => Err(input_error(
+                field,
+                "beyond the plausibility limits of a target (speed <= 100 m/s, \
+                 |yaw rate| <= 10 rad/s, |accel| <= 50 m/s^2, size <= 500 m, \
+                 |heading| <= 1e6 rad, trajectory within 1e4): Aes.step drops \
+                 such a target, and its prediction is not defined",
+                None,
+            )),
+        }
+    }
+
     /// Adds this target to `set`.
     ///
     /// # Errors
@@ -306,12 +340,33 @@ impl PyTarget {
 /// `TypeError` naming `field` for a non-iterable or an item that is not an
 /// `aes.Target`; `InputError` naming `field` beyond `MAX_TARGETS` (16).
 pub fn target_set(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<Box<TargetSet>> {
+    target_set_filtered(field, obj, false)
+}
+
+/// As [`target_set`], without the targets beyond the core's plausibility
+/// limits (dropped, as `Aes.step` drops them).
+///
+/// # Errors
+/// As [`target_set`].
+pub fn plausible_target_set(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<Box<TargetSet>> {
+    target_set_filtered(field, obj, true)
+}
+
+fn target_set_filtered(
+    field: &str,
+    obj: &Bound<'_, PyAny>,
+    plausible_only: bool,
+) -> PyResult<Box<TargetSet>> {
     let items = bounded_items(field, obj, MAX_TARGETS, "a sequence of aes.Target")?;
     let mut set = Box::new(TargetSet::new());
+    let mut scratch = Box::new(TargetSet::new());
     for item in &items {
         let target = item
             .cast::<PyTarget>()
             .map_err(|_| type_error(field, "a sequence of aes.Target", item))?;
+        if plausible_only && target.get().implausible_field(&mut scratch).is_some() {
+            continue;
+        }
         target
             .get()
             .push_into(&mut set)

@@ -154,3 +154,43 @@ mod tests {
         );
     }
 }
+
+/// A number as an error message shows it: Rust's shortest round-trip form
+/// (`3.01`, `-0.5`, `600`) for magnitudes in [1e-4, 1e6) and zero, the
+/// exponent form otherwise (`1e308`, `2.5e-7`, not a 309-digit integer);
+/// `NaN`, `inf`, `-inf` as such.
+#[must_use]
+pub fn display_number(x: f64) -> String {
+    let magnitude = x.abs();
+    if !x.is_finite() {
+        if x.is_nan() {
+            "NaN".to_owned()
+        } else if x > 0.0 {
+            "inf".to_owned()
+        } else {
+            "-inf".to_owned()
+        }
+    } else if x == 0.0 || (1e-4..1e6).contains(&magnitude) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+#[cfg(test)]
+mod display_number_tests {
+    use super::display_number;
+
+    #[test]
+    fn numbers_are_short_in_both_ranges() {
+        assert_eq!(display_number(600.0), "600");
+        assert_eq!(display_number(3.01), "3.01");
+        assert_eq!(display_number(-0.5), "-0.5");
+        assert_eq!(display_number(1e308), "1e308");
+        assert_eq!(display_number(-2.5e-7), "-2.5e-7");
+        assert_eq!(display_number(1e6), "1e6");
+        assert_eq!(display_number(f64::NAN), "NaN");
+        assert_eq!(display_number(f64::NEG_INFINITY), "-inf");
+        assert!(display_number(f64::MAX).len() < 30);
+    }
+}

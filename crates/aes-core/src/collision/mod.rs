@@ -20,6 +20,29 @@
 //! report a collision that a continuous check would not (by at most the
 //! growth), never the reverse.
 
+/// Largest |x|, |y| of a box centre that the box queries are specified for,
+/// m (the plausibility bound of the batch queries `aes.obb_intersects` /
+/// `aes.obb_distance`, which refuse larger values naming the column).
+///
+/// 1000 km covers any map or odometry frame a vehicle uses (a UTM zone is
+/// ≈ 670 km wide; [`crate::conditioning::MAX_ODOMETRY_POSITION_M`] is for
+/// the ego's dead-reckoned position, not for geometry queries). At 1e6 m the
+/// spacing of f64 is 1.2e-10 m, below the 1e-9 m tolerance of the SAT
+/// ([`SAT_TOLERANCE_M`]), so the answers keep their nanometre exactness;
+/// and every intermediate (differences, products with sizes, squared
+/// distances ≤ (4e6)² ≈ 1.6e13 m²) stays far from overflow. Beyond it the
+/// results degrade (a distance of `inf` between boxes 2e154 m apart, a SAT
+/// answer that disagrees with the distance for boxes 1e155 m wide), which is
+/// why it is refused there rather than answered.
+pub const MAX_BOX_COORDINATE_M: f64 = 1e6;
+
+/// Largest length or width of a box that the box queries are specified for,
+/// m: 10 km, larger than any vehicle, obstacle or road-section box (a
+/// plausible target is at most [`crate::conditioning::MAX_TARGET_SIZE_M`]),
+/// small enough that corners stay within 1.01e6 m of the origin with
+/// [`MAX_BOX_COORDINATE_M`].
+pub const MAX_BOX_SIZE_M: f64 = 1e4;
+
 pub mod bounding_circles;
 pub mod distance_obb_obb;
 pub mod four_stage;

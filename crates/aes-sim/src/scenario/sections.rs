@@ -83,7 +83,7 @@ pub struct Driver {
     /// Optional piecewise-linear profile `[[time_s, steering_wheel_angle_rad],
     /// ...]` (times strictly increasing; held constant outside). Replaces the
     /// constant when given.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact_pairs")]
     pub steering_wheel_profile: Vec<[f64; 2]>,
 }
 
@@ -273,7 +273,7 @@ pub struct TargetSpec {
     /// Optional path `[[s_m, d_m], ...]`: once started, the target walks to
     /// each point in turn at its speed, heading towards it, and stops at the
     /// last one.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact_pairs")]
     pub waypoints: Vec<[f64; 2]>,
     /// Changes of speed, heading or acceleration.
     #[serde(default)]
@@ -318,4 +318,24 @@ fn default_aeb_lateral_margin() -> f64 {
 }
 pub(super) fn yes() -> bool {
     true
+}
+
+/// A list of pairs `[[a, b], ...]` in which every entry has exactly two
+/// numbers (serde's `[f64; 2]` reads the first two of a longer TOML array
+/// and drops the rest silently).
+fn exact_pairs<'de, D: serde::Deserializer<'de>>(
+    deserializer: D,
+) -> Result<Vec<[f64; 2]>, D::Error> {
+    let entries = Vec::<Vec<f64>>::deserialize(deserializer)?;
+    entries
+        .into_iter()
+        .enumerate()
+        .map(|(i, entry)| match entry.as_slice() {
+            [a, b] => Ok([*a, *b]),
+            other => Err(serde::de::Error::custom(format!(
+                "entry {i} has {} numbers, expected exactly 2",
+                other.len()
+            ))),
+        })
+        .collect()
 }

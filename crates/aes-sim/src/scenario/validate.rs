@@ -4,7 +4,7 @@
 
 use super::words::TargetKind;
 use super::{Scenario, Trigger};
-use crate::error::SimError;
+use crate::error::{display_number, SimError};
 
 /// Range checker that names the file and the field.
 struct Check<'a> {
@@ -23,7 +23,12 @@ impl Check<'_> {
         if value < lo || value > hi {
             return Err(self.err(
                 field,
-                format!("must be in [{lo}, {hi}] {unit} (got {value})"),
+                format!(
+                    "must be in [{}, {}] {unit} (got {})",
+                    display_number(lo),
+                    display_number(hi),
+                    display_number(value)
+                ),
             ));
         }
         Ok(())
