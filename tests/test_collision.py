@@ -209,7 +209,7 @@ def test_argument_errors_name_the_array_row_and_column():
         aes.obb_intersects(bad, good)
     bad = good.copy()
     bad[1, 4] = -0.1
-    with pytest.raises(ValueError, match=r"boxes_b: row 1, column 4 \(width\): must be finite and >= 0"):
+    with pytest.raises(ValueError, match=r"boxes_b: row 1, column 4 \(width\): must be finite and in \[0, 1e4\] m"):
         aes.obb_distance(good, bad)
     bad = good.copy()
     bad[0, 2] = np.inf

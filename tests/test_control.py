@@ -201,7 +201,7 @@ def test_feedforward_argument_errors(vehicle):
     # Finite but absurd inputs whose result overflows are refused by name
     # (the core would return inf, or NaN for κ = 0).
     for kwargs, field in (({"speed_mps": 1e300, "curvature_per_m": 0.0}, "speed_mps"), ({"speed_mps": 10.0, "curvature_per_m": 1e308}, "curvature_per_m")):
-        with pytest.raises(aes.InputError, match="overflows") as exc:
+        with pytest.raises(aes.InputError, match=r"overflows|must be in \[0, 100\] m/s") as exc:
             aes.feedforward(vehicle, mode="braking", **kwargs)
         assert exc.value.field == field
 

@@ -469,6 +469,11 @@ class Path:
     def sample_at(self, time_s: builtins.float) -> PathSamples:
         r"""
         The path state at one time (clamped to ≥ 0), as samples of length 1.
+        
+        Raises:
+            InputError: ``time_s`` not finite or beyond ±1e4 s (the core's
+                bound on prediction times; after t9 the path goes on at its
+                final speed, so every sample within it is finite).
         """
     def __repr__(self) -> builtins.str: ...
 
@@ -1142,7 +1147,10 @@ class Target:
         (s since the measurement; negative times hold the measured pose).
         
         Raises:
-            InputError: ``time_s`` is not finite.
+            InputError: ``time_s`` not finite or beyond ±1e4 s, or a target
+                that ``Aes.step`` would drop as implausible (speed above
+                100 m/s, size above 500 m, ...: the message names the
+                field), whose prediction is not defined.
         """
     def __getnewargs_ex__(self) -> tuple[tuple, dict]:
         r"""
@@ -1590,6 +1598,8 @@ def evaluate_paths(vehicle: Vehicle, tuning: Tuning, paths: collections.abc.Iter
     ``tuning.safety_margin_m``, conservative between the coarse samples of
     ``tuning.coarse_dt_s``), then the cost. Paths, target poses and the
     drivable space share one frame: the road-aligned frame at the paths' t0.
+    Targets beyond the core's plausibility limits (a perception fault, e.g. a
+    1e308 m/s target) are ignored, by the rule ``Aes.step`` drops them by.
     Runs without the GIL.
     
     Raises:
@@ -1608,7 +1618,8 @@ def feedforward(vehicle: Vehicle, *, speed_mps: builtins.float, curvature_per_m:
     C_r)·((l + K_us·u²)·κ − δ) so that the steady yaw rate is u·κ.
     
     Raises:
-        InputError: ``speed_mps`` < 0 or a non-finite argument.
+        InputError: ``speed_mps`` outside [0, 100] m/s (the core's speed
+            range) or a non-finite argument.
     """
 
 def lateral_gains(vehicle: Vehicle, *, speed_mps: builtins.float, poles: numpy.typing.ArrayLike, mode: typing.Literal['steering', 'braking', 'combined'], combined_brake_share: builtins.float = 0.5) -> numpy.typing.NDArray[numpy.float64]:
@@ -1627,8 +1638,8 @@ def lateral_gains(vehicle: Vehicle, *, speed_mps: builtins.float, poles: numpy.t
             s·a·C_f with s = ``combined_brake_share`` ∈ [0, 1]).
     
     Raises:
-        InputError: ``speed_mps`` not > 0, a pole not finite and < 0
-            (``poles``), ``combined_brake_share`` outside [0, 1], an unknown
+        InputError: ``speed_mps`` not > 0, a pole outside Tuning's range
+            [-100, -0.01] 1/s (``poles``), ``combined_brake_share`` outside [0, 1], an unknown
             ``mode``.
     """
 
@@ -1653,15 +1664,23 @@ def obb_intersects(boxes_a: numpy.typing.ArrayLike, boxes_b: numpy.typing.ArrayL
     Args:
         threads: worker threads for large batches (at least 8192 pairs per
             thread; default 1, the calling thread, which keeps the GIL);
-            None uses the machine's available parallelism. The answers do
-            not depend on it.
+            None uses the machine's available parallelism. An ``int`` >= 1
+            (``bool`` and ``float`` are refused). The answers do not depend
+            on it.
+    
+    Bounds: |cx|, |cy| <= 1e6 m, |heading| <= 1e6 rad, 0 <= length,
+    width <= 1e4 m (``aes_core::collision::MAX_BOX_COORDINATE_M``,
+    ``MAX_BOX_SIZE_M``): within them both queries are exact to 1.5 nm and
+    agree (``obb_distance`` is 0 exactly where ``obb_intersects`` is True).
+    Only real numeric arrays are accepted (not complex, string or masked).
     
     Raises:
         InputError: a shape other than (N, 5), row counts that differ (and
-            neither is 1), a non-finite value, a negative size, or
-            ``threads`` < 1; the message names the row and column (or the
+            neither is 1), a value that is not finite or outside the bounds,
+            or ``threads`` < 1; the message names the row and column (or the
             argument).
-        TypeError: an argument that is not array-like.
+        TypeError: an argument that is not a real array-like (complex,
+            string, masked), or a ``threads`` that is not an int.
     """
 
 def plan_paths(vehicle: Vehicle, tuning: Tuning, *, speed_mps: builtins.float, left_limit_m: builtins.float, right_limit_m: builtins.float, yaw_rate_radps: builtins.float = 0.0, heading_rad: builtins.float = 0.0, road_curvature_per_m: builtins.float = 0.0, scenario: int = 4, mu_front: builtins.float = 1.0, mu_rear: builtins.float = 1.0, accel_x_mps2: builtins.float = 0.0, brake_effectiveness_front: builtins.float = 1.0, brake_effectiveness_rear: builtins.float = 1.0) -> builtins.list[Path]:
@@ -1695,6 +1714,9 @@ def run_scenario(scenario: Scenario, *, controller: typing.Literal['aes', 'aeb',
     r"""
     Runs ``scenario`` to its end (GIL released) with the AES, the AEB-only
     baseline or no intervention. Deterministic: same scenario, same bits.
+    
+    Signals are handled every 0.25 s of simulated time: Ctrl-C stops the run
+    and raises KeyboardInterrupt.
     """
 
 def scenario_catalog() -> builtins.list[tuple[builtins.str, builtins.str]]:

@@ -253,7 +253,6 @@ pub fn obb_intersects<'py>(
     #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
     boxes_b: &Bound<'py, PyAny>,
     #[pyo3(from_py_with = threads_arg)]
-    #[gen_stub(override_type(type_repr = "builtins.int | None", imports = ("builtins",)))]
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyArray1<bool>>> {
     let hits = map_pairs(boxes_a, boxes_b, threads, intersection_test_box_pose)?;
@@ -272,7 +271,6 @@ pub fn obb_distance<'py>(
     #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
     boxes_b: &Bound<'py, PyAny>,
     #[pyo3(from_py_with = threads_arg)]
-    #[gen_stub(override_type(type_repr = "builtins.int | None", imports = ("builtins",)))]
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let distances = map_pairs(boxes_a, boxes_b, threads, |p, q| {
