@@ -740,6 +740,19 @@ class Scenario:
         The same scenario with another control mode; its ``toml`` has the
         top-level ``control_mode`` replaced (comments kept).
         """
+    def replace(self, changes: builtins.dict[builtins.str, typing.Any]) -> Scenario:
+        r"""
+        A copy with the fields at the keys of `changes` set to its values,
+        parsed and validated like a file: `{"ego.speed_mps": 25.0,
+        "targets[0].speed_mps": 1.5, "road.friction_coefficient": 0.5}`.
+        Keys are field paths as the errors spell them (`docs/scenarios.md`);
+        values are numbers, booleans, strings, lists or dicts; None removes
+        the field (back to its default). Missing tables
+        are created (`sensor.seed`, `tuning.tte_factor`); a vehicle given by
+        its preset name takes overrides (`ego.vehicle.mass_kg`). The copy's
+        `toml` is the edited document (comments are not kept) and its `path`
+        is None; errors name the source and the path.
+        """
     def to_dict(self) -> builtins.dict[builtins.str, typing.Any]:
         r"""
         Every resolved field (defaults filled in) as nested dicts/lists.
@@ -1164,7 +1177,7 @@ class Target:
 @typing.final
 class Tuning:
     r"""
-    Tuning(*, prebrake_time_s=..., use_prebraking=..., max_heading_rad=..., max_curvature_rate_per_m_s=..., counter_steer_ratio=..., paths_per_side=..., stabilisation_time_s=..., presample_dt_s=..., lateral_margin_m=..., extra_offset=..., min_speed_mps=..., lateral_accel_threshold=..., coarse_dt_s=..., fine_dt_s=..., safety_margin_m=..., cost_weight_lateral_accel=..., cost_weight_longitudinal_accel=..., cost_weight_proximity=..., proximity_reference_distance_m=..., tte_factor=..., trigger_margin_s=..., warning_time_s=..., max_target_range_m=..., controller_poles_per_s=..., brake_split_front=..., combined_brake_share=..., )
+    Tuning(*, prebrake_time_s=..., use_prebraking=..., max_heading_rad=..., max_curvature_rate_per_m_s=..., counter_steer_ratio=..., paths_per_side=..., stabilisation_time_s=..., presample_dt_s=..., lateral_margin_m=..., extra_offset=..., min_speed_mps=..., lateral_accel_threshold=..., max_friction_utilisation=..., coarse_dt_s=..., fine_dt_s=..., safety_margin_m=..., cost_weight_lateral_accel=..., cost_weight_longitudinal_accel=..., cost_weight_proximity=..., proximity_reference_distance_m=..., post_manoeuvre_horizon_s=..., tte_factor=..., trigger_margin_s=..., warning_time_s=..., max_target_range_m=..., handback_lateral_drift_m=..., stabilisation_decel_mps2=..., controller_poles_per_s=..., brake_split_front=..., combined_brake_share=..., )
     --
     
     Calibration of every block of the AES pipeline.
@@ -1190,6 +1203,7 @@ class Tuning:
     - ``extra_offset``: Use the t4→t5 straight phase to carry the widest path to the edge.
     - ``min_speed_mps``: Below this speed no evasive path is planned, m/s.
     - ``lateral_accel_threshold``: Speed-scheduled lateral-acceleration threshold: (speed_mps, lateral_accel_mps2) pairs, speeds strictly increasing; linear in between, constant outside.
+    - ``max_friction_utilisation``: Largest share η of the friction circle the planned manoeuvre may use, in [0.05, 1].
     - ``coarse_dt_s``: Step of the coarse time grid of the collision check, s.
     - ``fine_dt_s``: Step of the fine grid handed to the motion controller, s.
     - ``safety_margin_m``: Extra margin around the ego body in the collision check, m.
@@ -1197,10 +1211,13 @@ class Tuning:
     - ``cost_weight_longitudinal_accel``: Weight K_ax of the longitudinal-acceleration severity, s²/m.
     - ``cost_weight_proximity``: Weight K_prox of the proximity cost, dimensionless.
     - ``proximity_reference_distance_m``: Distance scale of the proximity cost, m.
+    - ``post_manoeuvre_horizon_s``: Post-manoeuvre horizon after t9 over which the checks follow the path's end lane, s.
     - ``tte_factor``: TTE = tte_factor · (t8 − t0), dimensionless in (0, 1].
     - ``trigger_margin_s``: Trigger window t_margin, s.
     - ``warning_time_s``: Warning time t_warning, s.
     - ``max_target_range_m``: Targets farther than this from the ego are out of range, m.
+    - ``handback_lateral_drift_m``: Lateral drift allowed over the horizon after the hand-back (sets the stability bounds), m.
+    - ``stabilisation_decel_mps2``: Deceleration of the stabilisation phase, m/s².
     - ``controller_poles_per_s``: The two freely placed closed-loop poles (σ1, σ2), real and < 0, 1/s.
     - ``brake_split_front``: Front share i_f of the differential brake force (i_r = 1 − i_f).
     - ``combined_brake_share``: Share of the virtual control effort given to differential braking in the combined mode, in [0, 1].
@@ -1267,6 +1284,11 @@ class Tuning:
         Speed-scheduled lateral-acceleration threshold: (speed_mps, lateral_accel_mps2) pairs, speeds strictly increasing; linear in between, constant outside.
         """
     @property
+    def max_friction_utilisation(self) -> builtins.float:
+        r"""
+        Largest share η of the friction circle the planned manoeuvre may use, in [0.05, 1].
+        """
+    @property
     def coarse_dt_s(self) -> builtins.float:
         r"""
         Step of the coarse time grid of the collision check, s.
@@ -1302,6 +1324,11 @@ class Tuning:
         Distance scale of the proximity cost, m.
         """
     @property
+    def post_manoeuvre_horizon_s(self) -> builtins.float:
+        r"""
+        Post-manoeuvre horizon after t9 over which the checks follow the path's end lane, s.
+        """
+    @property
     def tte_factor(self) -> builtins.float:
         r"""
         TTE = tte_factor · (t8 − t0), dimensionless in (0, 1].
@@ -1320,6 +1347,16 @@ class Tuning:
     def max_target_range_m(self) -> builtins.float:
         r"""
         Targets farther than this from the ego are out of range, m.
+        """
+    @property
+    def handback_lateral_drift_m(self) -> builtins.float:
+        r"""
+        Lateral drift allowed over the horizon after the hand-back (sets the stability bounds), m.
+        """
+    @property
+    def stabilisation_decel_mps2(self) -> builtins.float:
+        r"""
+        Deceleration of the stabilisation phase, m/s².
         """
     @property
     def controller_poles_per_s(self) -> tuple[builtins.float, builtins.float]:
@@ -1368,8 +1405,8 @@ class Tuning:
         r"""
         a_y,threshold(v), m/s²: linear in the table, constant beyond its ends.
         """
-    def __new__(cls, *, prebrake_time_s: builtins.float = 0.2, use_prebraking: builtins.bool = False, max_heading_rad: builtins.float = 0.2, max_curvature_rate_per_m_s: builtins.float = 0.2, counter_steer_ratio: builtins.float = 0.8, paths_per_side: builtins.int = 10, stabilisation_time_s: builtins.float = 1.0, presample_dt_s: builtins.float = 0.005, lateral_margin_m: builtins.float = 0.1, extra_offset: builtins.bool = True, min_speed_mps: builtins.float = 2.0, lateral_accel_threshold: typing.Sequence[tuple[builtins.float, builtins.float]] = [(10.0, 9.0), (20.0, 8.0), (40.0, 6.0)], coarse_dt_s: builtins.float = 0.1, fine_dt_s: builtins.float = 0.01, safety_margin_m: builtins.float = 0.1, cost_weight_lateral_accel: builtins.float = 1.0, cost_weight_longitudinal_accel: builtins.float = 0.5, cost_weight_proximity: builtins.float = 5.0, proximity_reference_distance_m: builtins.float = 1.0, tte_factor: builtins.float = 0.5, trigger_margin_s: builtins.float = 0.1, warning_time_s: builtins.float = 0.6, max_target_range_m: builtins.float = 100.0, controller_poles_per_s: tuple[builtins.float, builtins.float] = (-4.0, -5.0), brake_split_front: builtins.float = 0.6, combined_brake_share: builtins.float = 0.5) -> Tuning: ...
-    def replace(self, *, prebrake_time_s: builtins.float = ..., use_prebraking: builtins.bool = ..., max_heading_rad: builtins.float = ..., max_curvature_rate_per_m_s: builtins.float = ..., counter_steer_ratio: builtins.float = ..., paths_per_side: builtins.int = ..., stabilisation_time_s: builtins.float = ..., presample_dt_s: builtins.float = ..., lateral_margin_m: builtins.float = ..., extra_offset: builtins.bool = ..., min_speed_mps: builtins.float = ..., lateral_accel_threshold: typing.Sequence[tuple[builtins.float, builtins.float]] = ..., coarse_dt_s: builtins.float = ..., fine_dt_s: builtins.float = ..., safety_margin_m: builtins.float = ..., cost_weight_lateral_accel: builtins.float = ..., cost_weight_longitudinal_accel: builtins.float = ..., cost_weight_proximity: builtins.float = ..., proximity_reference_distance_m: builtins.float = ..., tte_factor: builtins.float = ..., trigger_margin_s: builtins.float = ..., warning_time_s: builtins.float = ..., max_target_range_m: builtins.float = ..., controller_poles_per_s: tuple[builtins.float, builtins.float] = ..., brake_split_front: builtins.float = ..., combined_brake_share: builtins.float = ...) -> Tuning:
+    def __new__(cls, *, prebrake_time_s: builtins.float = 0.2, use_prebraking: builtins.bool = False, max_heading_rad: builtins.float = 0.2, max_curvature_rate_per_m_s: builtins.float = 0.2, counter_steer_ratio: builtins.float = 0.8, paths_per_side: builtins.int = 10, stabilisation_time_s: builtins.float = 1.0, presample_dt_s: builtins.float = 0.005, lateral_margin_m: builtins.float = 0.1, extra_offset: builtins.bool = True, min_speed_mps: builtins.float = 2.0, lateral_accel_threshold: typing.Sequence[tuple[builtins.float, builtins.float]] = [(10.0, 9.0), (20.0, 8.0), (40.0, 6.0)], max_friction_utilisation: builtins.float = 0.8, coarse_dt_s: builtins.float = 0.1, fine_dt_s: builtins.float = 0.01, safety_margin_m: builtins.float = 0.1, cost_weight_lateral_accel: builtins.float = 1.0, cost_weight_longitudinal_accel: builtins.float = 0.5, cost_weight_proximity: builtins.float = 5.0, proximity_reference_distance_m: builtins.float = 1.0, post_manoeuvre_horizon_s: builtins.float = 2.0, tte_factor: builtins.float = 0.5, trigger_margin_s: builtins.float = 0.1, warning_time_s: builtins.float = 0.6, max_target_range_m: builtins.float = 100.0, handback_lateral_drift_m: builtins.float = 0.5, stabilisation_decel_mps2: builtins.float = 4.0, controller_poles_per_s: tuple[builtins.float, builtins.float] = (-4.0, -5.0), brake_split_front: builtins.float = 0.6, combined_brake_share: builtins.float = 0.5) -> Tuning: ...
+    def replace(self, *, prebrake_time_s: builtins.float = ..., use_prebraking: builtins.bool = ..., max_heading_rad: builtins.float = ..., max_curvature_rate_per_m_s: builtins.float = ..., counter_steer_ratio: builtins.float = ..., paths_per_side: builtins.int = ..., stabilisation_time_s: builtins.float = ..., presample_dt_s: builtins.float = ..., lateral_margin_m: builtins.float = ..., extra_offset: builtins.bool = ..., min_speed_mps: builtins.float = ..., lateral_accel_threshold: typing.Sequence[tuple[builtins.float, builtins.float]] = ..., max_friction_utilisation: builtins.float = ..., coarse_dt_s: builtins.float = ..., fine_dt_s: builtins.float = ..., safety_margin_m: builtins.float = ..., cost_weight_lateral_accel: builtins.float = ..., cost_weight_longitudinal_accel: builtins.float = ..., cost_weight_proximity: builtins.float = ..., proximity_reference_distance_m: builtins.float = ..., post_manoeuvre_horizon_s: builtins.float = ..., tte_factor: builtins.float = ..., trigger_margin_s: builtins.float = ..., warning_time_s: builtins.float = ..., max_target_range_m: builtins.float = ..., handback_lateral_drift_m: builtins.float = ..., stabilisation_decel_mps2: builtins.float = ..., controller_poles_per_s: tuple[builtins.float, builtins.float] = ..., brake_split_front: builtins.float = ..., combined_brake_share: builtins.float = ...) -> Tuning:
         r"""
         A validated copy with the given fields changed.
         """

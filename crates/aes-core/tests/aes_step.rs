@@ -14,7 +14,7 @@
 use aes_core::aes::{Aes, AesConfig, EgoState, StepInput, StepOutput};
 use aes_core::control::ControlMode;
 use aes_core::geometry::Obb;
-use aes_core::state_machine::AesState;
+use aes_core::state_machine::{AesState, TransitionReason};
 use aes_core::target::{Target, TargetKind, TargetSet};
 use aes_core::{Tuning, Vehicle};
 use aes_testkit::harness::compressed_states as compressed;
@@ -233,10 +233,13 @@ fn target_moving_into_the_active_path_forces_a_replan_and_is_still_avoided() {
 }
 
 #[test]
-fn no_feasible_replan_aborts() {
+fn no_feasible_replan_stabilises_before_it_hands_back() {
     // Well into the manoeuvre the pedestrian rushes into the evasive path
-    // (2 m/s): no path from the current state avoids it any more, so the
-    // function aborts.
+    // (2 m/s): no path from the current state avoids it any more. The car
+    // is mid-swerve (yawing), so the function does not abort at once
+    // (issue 12: it never hands a yawing car back): it stabilises, holding
+    // the course along the road and braking, and ends only once the car is
+    // stable.
     let t_change = base_trigger_time_s() + 0.3;
     let r = run(
         Walker {
@@ -254,16 +257,31 @@ fn no_feasible_replan_aborts() {
                 vy_mps: 2.0,
             },
         )),
-        4.0,
+        10.0,
     );
     eprintln!("states {:?}", compressed(r.states.iter().copied()));
-    let abort = first(&r.states, AesState::Aborted).expect("never aborted");
-    assert_eq!(
-        r.outputs[abort].reason,
-        aes_core::state_machine::TransitionReason::NoFeasibleReplan
-    );
-    // After the abort the commands are released.
-    let o = &r.outputs[abort];
+    let stabilising = r
+        .outputs
+        .iter()
+        .position(|o| o.active_path_invalid && o.reason == TransitionReason::Stabilising)
+        .expect("the infeasible path without a replan is not stabilised");
+    let o = &r.outputs[stabilising];
+    assert_eq!(o.state, AesState::InRegulation);
+    assert!(o.brake_forces_n.iter().sum::<f64>() > 0.0, "{o:?}");
+    // It was not aborted while yawing, and the function ends (hand-back).
+    assert!(!r.outputs[..stabilising]
+        .iter()
+        .any(|o| o.state == AesState::Aborted));
+    let end = r.outputs[stabilising..]
+        .iter()
+        .position(|o| o.state != AesState::InRegulation)
+        .expect("never handed back");
+    assert!(matches!(
+        r.outputs[stabilising + end].reason,
+        TransitionReason::ManoeuvreComplete | TransitionReason::NoFeasibleReplan
+    ));
+    // After the hand-back the commands are released.
+    let o = &r.outputs[stabilising + end];
     assert_eq!(o.yaw_moment_nm, 0.0);
     assert!(o.brake_forces_n.iter().all(|f| *f == 0.0));
 }

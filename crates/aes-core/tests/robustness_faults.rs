@@ -361,12 +361,19 @@ fn a_steering_fault_in_combined_mode_plans_with_the_braking_capability() {
 }
 
 #[test]
-fn losing_the_steering_mid_manoeuvre_replans_with_braking_or_aborts() {
+fn losing_the_steering_mid_manoeuvre_replans_with_braking_stabilises_or_aborts() {
     let mut sim = regulating(ControlMode::Combined, 10);
     let out = sim.step_with(|c| c.faults.steering_actuator_fault = true);
     // The combined path assumed both actuators: it is no longer valid.
     assert!(out.active_path_invalid);
     match out.state {
+        AesState::InRegulation if out.reason == R::Stabilising => {
+            // No braking-only replan, and the car is mid-swerve: it is
+            // stabilised (with the brakes, the steering is lost) before it
+            // is handed back (issue 12).
+            assert_eq!(out.active_mode, Some(ControlMode::Braking));
+            assert!(out.brake_forces_n.iter().sum::<f64>() > 0.0);
+        }
         AesState::InRegulation => {
             assert!(out.replanned);
             assert_eq!(out.reason, R::Replanned);

@@ -57,6 +57,9 @@ enum Ev {
     ActivePathInvalidNoReplan,
     NoReplan,
     Complete,
+    CompleteUnstable,
+    InvalidNoReplanUnstable,
+    Unstable,
     Override,
     Reset,
     TrigNotEvaluated,
@@ -65,7 +68,7 @@ enum Ev {
     ActivePathInvalidReplanNotRun,
 }
 
-const ALL_EVENTS: [Ev; 21] = [
+const ALL_EVENTS: [Ev; 24] = [
     Ev::Nominal,
     Ev::Disable,
     Ev::Fatal,
@@ -81,6 +84,9 @@ const ALL_EVENTS: [Ev; 21] = [
     Ev::ActivePathInvalidNoReplan,
     Ev::NoReplan,
     Ev::Complete,
+    Ev::CompleteUnstable,
+    Ev::InvalidNoReplanUnstable,
+    Ev::Unstable,
     Ev::Override,
     Ev::Reset,
     Ev::TrigNotEvaluated,
@@ -110,6 +116,16 @@ fn events(ev: Ev) -> Events {
         }
         Ev::NoReplan => e.replan = Check::Failed,
         Ev::Complete => e.manoeuvre_complete = true,
+        Ev::CompleteUnstable => {
+            e.manoeuvre_complete = true;
+            e.vehicle_stable = false;
+        }
+        Ev::InvalidNoReplanUnstable => {
+            e.active_path = Check::Failed;
+            e.replan = Check::Failed;
+            e.vehicle_stable = false;
+        }
+        Ev::Unstable => e.vehicle_stable = false,
         Ev::Override => e.driver_override = true,
         Ev::Reset => e.reset = true,
         Ev::TrigNotEvaluated => e.trigger = None,
@@ -138,10 +154,12 @@ fn events(ev: Ev) -> Events {
 ///
 /// plus the documented decisions (switch-off and fatal everywhere, driver
 /// override aborts a manoeuvre, perception loss during a manoeuvre continues
-/// on the verified path, TooLate with a verified path regulates), and the
-/// handling of checks that did not run: no trigger decision is no warning
-/// and no regulation (a system error), an unchecked active path aborts as a
-/// malfunction, a replan that did not run is no replan.
+/// on the verified path, TooLate with a verified path regulates, a complete
+/// manoeuvre or an infeasible path without a replan with a car that is not
+/// stable stays in the stabilisation phase), and the handling of checks that
+/// did not run: no trigger decision is no warning and no regulation (a
+/// system error), an unchecked active path aborts as a malfunction, a replan
+/// that did not run is no replan.
 fn expected(state: AesState, ev: Ev) -> (AesState, TransitionReason) {
     match (state, ev) {
         // Switch-off and fatal faults come first everywhere.
@@ -168,6 +186,12 @@ fn expected(state: AesState, ev: Ev) -> (AesState, TransitionReason) {
         (InRegulation, Ev::Malfunction) => (Aborted, R::Malfunction),
         (InRegulation, Ev::Override) => (Aborted, R::DriverOverride),
         (InRegulation, Ev::Complete) => (Monitoring, R::ManoeuvreComplete),
+        // The end of the manoeuvre (issue 12): a car that is not stable is
+        // not handed back; the stabilisation phase holds it.
+        (InRegulation, Ev::CompleteUnstable) => (InRegulation, R::Stabilising),
+        // An infeasible path without a replan does not hand back a yawing
+        // car either.
+        (InRegulation, Ev::InvalidNoReplanUnstable) => (InRegulation, R::Stabilising),
         (InRegulation, Ev::PerceptionFails) => (InRegulation, R::PerceptionLostContinuing),
         (InRegulation, Ev::ActivePathInvalid) => (InRegulation, R::Replanned),
         (InRegulation, Ev::ActivePathInvalidNoReplan) => (Aborted, R::NoFeasibleReplan),
@@ -531,7 +555,7 @@ fn priority_conflicts() {
     }
 }
 
-/// Every combination of the 9 boolean events, the 3 outcomes of each of the
+/// Every combination of the 10 boolean events, the 3 outcomes of each of the
 /// 3 checks and the 5 trigger decisions (including not evaluated), from
 /// every state: the invariants the paper's diagram implies.
 #[test]
@@ -545,7 +569,7 @@ fn invariants_over_all_event_combinations() {
     ];
     const CHECKS: [Check; 3] = [Check::NotChecked, Check::Passed, Check::Failed];
     let mut combinations = Vec::new();
-    for bits in 0_u32..(1 << 9) {
+    for bits in 0_u32..(1 << 10) {
         for trigger in TRIGGERS {
             for feasible_path in CHECKS {
                 for active_path in CHECKS {
@@ -565,6 +589,7 @@ fn invariants_over_all_event_combinations() {
                             replan,
                             manoeuvre_complete: b(7),
                             driver_override: b(8),
+                            vehicle_stable: b(9),
                         });
                     }
                 }
@@ -625,9 +650,36 @@ fn invariants_over_all_event_combinations() {
                 if t.state == Aborted {
                     assert_eq!(state, InRegulation, "{}", ctx());
                 }
-                // Leaving regulation for Monitoring only on completion.
+                // Leaving regulation for Monitoring only on completion, with
+                // a stable car.
                 if state == InRegulation && t.state == Monitoring {
-                    assert!(e.manoeuvre_complete, "{}", ctx());
+                    assert!(e.manoeuvre_complete && e.vehicle_stable, "{}", ctx());
+                }
+                // The stabilisation phase: a complete manoeuvre with a car
+                // that is not stable is never handed back, unless switched
+                // off, a fault or the driver ends it (then Off / Aborted).
+                let path_ended = e.manoeuvre_complete
+                    || (e.perception_ok && e.active_path == Check::Failed && !e.replan.passed());
+                if state == InRegulation && path_ended && !e.vehicle_stable {
+                    let ended = !e.enable || e.fatal || e.malfunction || e.driver_override;
+                    if ended {
+                        assert!(matches!(t.state, Off | Aborted), "{}", ctx());
+                    } else {
+                        assert_eq!(
+                            (t.state, t.reason),
+                            (InRegulation, R::Stabilising),
+                            "{}",
+                            ctx()
+                        );
+                        assert!(!t.stop_manoeuvre && !t.replan && !t.notify_driver);
+                    }
+                }
+                if t.reason == R::Stabilising {
+                    assert!(state == InRegulation && path_ended && !e.vehicle_stable);
+                }
+                // Aborted for a missing replan only with a stable car.
+                if t.reason == R::NoFeasibleReplan {
+                    assert!(e.vehicle_stable, "{}", ctx());
                 }
                 // Standby and Off move at most one step up.
                 if state == Off {
