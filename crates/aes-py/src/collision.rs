@@ -252,8 +252,7 @@ pub fn obb_intersects<'py>(
     boxes_a: &Bound<'py, PyAny>,
     #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
     boxes_b: &Bound<'py, PyAny>,
-    #[pyo3(from_py_with = threads_arg)]
-    threads: Option<usize>,
+    #[pyo3(from_py_with = threads_arg)] threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyArray1<bool>>> {
     let hits = map_pairs(boxes_a, boxes_b, threads, intersection_test_box_pose)?;
     Ok(PyArray1::from_vec(py, hits))
@@ -270,8 +269,7 @@ pub fn obb_distance<'py>(
     boxes_a: &Bound<'py, PyAny>,
     #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
     boxes_b: &Bound<'py, PyAny>,
-    #[pyo3(from_py_with = threads_arg)]
-    threads: Option<usize>,
+    #[pyo3(from_py_with = threads_arg)] threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let distances = map_pairs(boxes_a, boxes_b, threads, |p, q| {
         distance_obb_obb(&p.obb(), &q.obb())
