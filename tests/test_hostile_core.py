@@ -43,9 +43,10 @@ def _interrupt(argv: list[str], **kwargs) -> subprocess.CompletedProcess[str]:
     sends SIGINT shortly after, returns the finished process."""
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kwargs)
     assert proc.stdout is not None
-    line = proc.stdout.readline() if argv[1] == "-c" else ""
-    assert argv[1] != "-c" or line.strip() == "ready", line
-    time.sleep(0.5 if argv[1] == "-c" else 2.0)
+    python_child = argv[1] == "-c"
+    line = proc.stdout.readline() if python_child else ""
+    assert not python_child or line.strip() == "ready", line
+    time.sleep(0.5 if python_child else 2.0)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     return subprocess.CompletedProcess(argv, proc.returncode, line + out, err)
@@ -62,7 +63,10 @@ def test_ctrl_c_in_aes_simulate_exits_130(tmp_path):
     base = aes.Scenario.from_catalog("vru-no-threat").toml
     path = tmp_path / "long.toml"
     path.write_text(re.sub(r"(?m)^duration_s\s*=.*$", "duration_s = 600.0", base))
-    done = _interrupt([sys.executable, "-m", "aes.cli", "simulate", str(path), "--no-plot"], cwd=tmp_path)
+    script = Path(sys.executable).with_name("aes")
+    if not script.exists():
+        pytest.skip("the aes console script is not installed beside this interpreter")
+    done = _interrupt([str(script), "simulate", str(path), "--no-plot"], cwd=tmp_path)
     assert done.returncode == 130, (done.returncode, done.stderr)
     assert "internal error" not in done.stderr and "PanicException" not in done.stderr, done.stderr
 
