@@ -48,7 +48,11 @@
 //! # Dropouts and bad data
 //! - A track without a detection coasts: [`TrackerState::targets_at`]
 //!   predicts it further, its covariance grows with the gap; it is deleted
-//!   once `now − last update > coast_timeout_s`.
+//!   once `now − last update > coast_timeout_s`, "last update" being the
+//!   cycle time at which a detection last reached the track (not the
+//!   detection's own measurement time, which lags the cycle by the sensor
+//!   latency: a timeout shorter than the latency would otherwise delete
+//!   every track in the cycle that made it).
 //! - A detection with a NaN/∞ field, a position beyond `max_range_m`, a
 //!   speed above [`MAX_SPEED_MPS`], a negative or oversized box, or a
 //!   measurement time after the cycle time is dropped and counted
@@ -264,6 +268,8 @@ pub struct Track {
     id: u32,
     kind: TargetKind,
     time_s: f64,
+    /// Cycle time of the last detection that reached the track, s.
+    received_s: f64,
     x: Axis,
     y: Axis,
     heading_rad: f64,
@@ -275,13 +281,14 @@ pub struct Track {
 }
 
 impl Track {
-    fn new(d: &Detection, config: &TrackerConfig) -> Self {
+    fn new(d: &Detection, config: &TrackerConfig, now_s: f64) -> Self {
         let rp = config.position_noise_std_m * config.position_noise_std_m;
         let rv = config.velocity_noise_std_mps * config.velocity_noise_std_mps;
         let mut track = Self {
             id: d.id,
             kind: d.kind,
             time_s: d.time_s,
+            received_s: now_s,
             x: Axis::init(d.x_m, d.vx_mps, rp, rv),
             y: Axis::init(d.y_m, d.vy_mps, rp, rv),
             heading_rad: d.heading_rad,
@@ -612,15 +619,20 @@ impl TargetTracker {
                     if d.time_s < track.time_s {
                         report.out_of_sequence = report.out_of_sequence.saturating_add(1);
                     } else if let Some(nis) = track.update(d, &self.config) {
+                        track.received_s = now_s;
                         report.updated = report.updated.saturating_add(1);
                         report.nis_sum += nis;
                     } else {
-                        *track = Track::new(d, &self.config);
+                        *track = Track::new(d, &self.config, now_s);
                         report.track_resets = report.track_resets.saturating_add(1);
                     }
                 }
                 None => {
-                    if state.tracks.push(Track::new(d, &self.config)).is_ok() {
+                    if state
+                        .tracks
+                        .push(Track::new(d, &self.config, now_s))
+                        .is_ok()
+                    {
                         report.created = report.created.saturating_add(1);
                     } else {
                         report.capacity_dropped = report.capacity_dropped.saturating_add(1);
@@ -630,7 +642,7 @@ impl TargetTracker {
         }
         let timeout = self.config.coast_timeout_s;
         let before = state.tracks.len();
-        state.tracks.retain(|t| !(now_s - t.time_s > timeout));
+        state.tracks.retain(|t| !(now_s - t.received_s > timeout));
         report.deleted = before.saturating_sub(state.tracks.len());
         report
     }
@@ -803,6 +815,41 @@ mod tests {
             assert!((out.target.x_m - 10.0 * t).abs() < 1e-6, "coasts at 10 m/s");
         }
         let r = tr.update(&mut state, last + 0.51, &[]);
+        assert_eq!(r.deleted, 1);
+        assert!(state.tracks().is_empty());
+    }
+
+    /// The coast timeout counts from the cycle a detection last reached
+    /// the track, not from its (latency-delayed) measurement time: with a
+    /// timeout shorter than the latency, a track fed every cycle lives and
+    /// is output (it was deleted in the cycle that made it), and it is
+    /// deleted one cycle after its detections stop.
+    #[test]
+    fn a_timeout_shorter_than_the_latency_keeps_a_fed_track() {
+        let mut config = TrackerConfig::new(0.2, 0.2).unwrap();
+        config.coast_timeout_s = 0.005;
+        let tr = TargetTracker::new(config).unwrap();
+        let mut state = TrackerState::new();
+        let latency = 0.15;
+        let d = |t: f64| Detection {
+            id: 3,
+            kind: TargetKind::Vehicle,
+            time_s: t - latency,
+            x_m: 20.0,
+            y_m: 0.0,
+            heading_rad: 0.0,
+            vx_mps: 0.0,
+            vy_mps: 0.0,
+            length_m: 4.5,
+            width_m: 1.8,
+        };
+        for i in 20..40 {
+            let t = i as f64 * DT;
+            let r = tr.update(&mut state, t, &[d(t)]);
+            assert_eq!(r.deleted, 0, "{i}");
+            assert_eq!(state.targets_at(tr.config(), t).count(), 1, "{i}");
+        }
+        let r = tr.update(&mut state, 40.0 * DT, &[]);
         assert_eq!(r.deleted, 1);
         assert!(state.tracks().is_empty());
     }
