@@ -1250,7 +1250,7 @@ class Tuning:
     - ``combined_brake_share``: Share of the virtual control effort given to differential braking in the combined mode, in [0, 1].
     - ``intervention_policy``: Which branch acts while braking alone still avoids: "brake_first" (default: brake at the last moment, steer only when braking can no longer avoid), "warn_first" (warn instead of braking), "paper" (the paper's trigger alone).
     - ``brake_margin_s``: Decision margin of the last-moment braking, s, in [0, 2].
-    - ``brake_release_time_s``: How long the threat must be gone before the braking the AES holds is released, s, in [0, 5].
+    - ``brake_release_time_s``: How long the threat must be gone, at standstill, before the braking the AES holds is released, s, in [0, 5] (never while the car moves).
     - ``target_heading_uncertainty_rad``: Heading uncertainty ε of a moving target's prediction, rad, in [0, 0.5]: the checks of an evasive path widen each target's box by v·τ·tan ε per side.
     """
     @property
@@ -1417,7 +1417,7 @@ class Tuning:
     @property
     def brake_release_time_s(self) -> builtins.float:
         r"""
-        How long the threat must be gone before the braking the AES holds is released, s, in [0, 5].
+        How long the threat must be gone, at standstill, before the braking the AES holds is released, s, in [0, 5] (never while the car moves).
         """
     @property
     def target_heading_uncertainty_rad(self) -> builtins.float:

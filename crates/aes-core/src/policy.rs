@@ -36,15 +36,18 @@
 //!
 //! Braking, once started, is held (no chattering at the last-moment
 //! boundary: braking changes the assessment it was started by) until the
-//! threat is gone: the no-intervention path at max(v, `min_speed_mps`) is
-//! collision free (a stopped car in front keeps the brake applied at
-//! standstill) for `tuning.brake_release_time_s` without a break, or until
+//! car stands still (below [`STANDSTILL_SPEED_MPS`]) and the threat has been
+//! gone there for `tuning.brake_release_time_s` without a break (the
+//! no-intervention path at max(v, `min_speed_mps`) collision free: a
+//! stopped car in front keeps the brake applied at standstill), or until
 //! the driver overrides the brakes, the function is switched off, or an
-//! evasion starts. The release time: the no-intervention path is a
-//! constant-curvature prediction, and a car braking hard in a curve (its
-//! yaw rate changing with the speed) can make it miss the obstacle for a
-//! few cycles; releasing there and braking again later loses the stop an
-//! AEB holding its brakes makes.
+//! evasion starts. As the AEB-only car: an AEB brakes to standstill. Why
+//! not release while moving once the threat looks gone: the no-intervention
+//! path is a constant-curvature prediction, and a car braking hard in a
+//! curve (its curvature changing with the speed under the driver's held
+//! wheel) makes it miss the obstacle for a second and more; released there,
+//! the car came back to the obstacle too fast to stop and evaded or hit
+//! where the AEB-only car stopped (`docs/paper-notes.md`, row 26).
 
 use crate::braking::BrakingAssessment;
 use crate::trigger::TriggerDecision;
@@ -113,14 +116,18 @@ pub fn gate_trigger(
     }
 }
 
+/// Below this speed the car stands still, m/s: the braking branch may
+/// release its brakes only there ([`decide_longitudinal`]).
+pub const STANDSTILL_SPEED_MPS: f64 = 0.1;
+
 /// The memory of the longitudinal branch: whether braking was started and
 /// is held.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct BrakingLatch {
     /// The brakes are applied at full capability (held, module docs).
     pub braking: bool,
-    /// While braking: the time the threat has been gone without a break,
-    /// s (0 while there is one).
+    /// While braking at standstill: the time the threat has been gone
+    /// without a break, s (0 while there is one or the car moves).
     pub clear_for_s: f64,
 }
 
@@ -152,10 +159,12 @@ pub struct LongitudinalInput {
     pub evasion_aborted: bool,
     /// The driver overrides the brakes (accelerator, kick-down).
     pub driver_brake_override: bool,
+    /// Ego speed, m/s.
+    pub speed_mps: f64,
     /// Time since the previous cycle, s (> 0; the cycle period).
     pub dt_s: f64,
-    /// How long the threat must be gone before held braking is released,
-    /// s (`tuning.brake_release_time_s`).
+    /// How long the threat must be gone at standstill before held braking
+    /// is released, s (`tuning.brake_release_time_s`).
     pub release_time_s: f64,
 }
 
@@ -190,7 +199,10 @@ pub fn decide_longitudinal(
         return decision;
     }
     if input.fresh {
-        if latch.braking && !input.threat_at_floor_speed {
+        // `!(v >= ..)`: a NaN speed counts as standing (the release then
+        // still needs the threat gone for the release time).
+        let standing = !(input.speed_mps >= STANDSTILL_SPEED_MPS);
+        if latch.braking && !input.threat_at_floor_speed && standing {
             let dt = if input.dt_s.is_finite() && input.dt_s > 0.0 {
                 input.dt_s
             } else {
@@ -253,6 +265,7 @@ mod tests {
             evading: false,
             evasion_aborted: false,
             driver_brake_override: false,
+            speed_mps: 0.0,
             dt_s: 0.01,
             release_time_s: 0.0,
         }
@@ -371,15 +384,26 @@ mod tests {
         assert!(!latch.braking);
     }
 
-    /// A release time holds the brakes through a short break of the threat
-    /// (the constant-curvature prediction missing the obstacle for a few
-    /// cycles) and releases once the threat has been gone for that long.
+    /// Held braking is never released while the car moves, however long
+    /// the threat looks gone (the AEB brakes to standstill); at standstill
+    /// a short break of the threat holds, and the brakes are released once
+    /// the threat has been gone for the release time.
     #[test]
-    fn the_brakes_are_released_only_after_the_threat_is_gone_for_the_release_time() {
+    fn the_brakes_are_released_only_at_standstill_after_the_release_time() {
         let mut latch = BrakingLatch::default();
         let mut i = input(InterventionPolicy::BrakeFirst, true, false);
         i.release_time_s = 0.5;
+        i.speed_mps = 15.0;
         assert!(decide_longitudinal(&mut latch, &i).braking);
+        i.threat = false;
+        i.threat_at_floor_speed = false;
+        for _ in 0..500 {
+            assert!(decide_longitudinal(&mut latch, &i).braking);
+        }
+        assert_eq!(latch.clear_for_s, 0.0);
+        i.speed_mps = 0.05;
+        i.threat = true;
+        i.threat_at_floor_speed = true;
         let threat = |i: &mut LongitudinalInput, on: bool| {
             i.threat = on;
             i.threat_at_floor_speed = on;

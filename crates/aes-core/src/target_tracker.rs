@@ -55,7 +55,8 @@
 //!   every track in the cycle that made it).
 //! - A detection with a NaN/∞ field, a position beyond `max_range_m`, a
 //!   speed above [`MAX_SPEED_MPS`], a negative or oversized box, or a
-//!   measurement time after the cycle time is dropped and counted
+//!   measurement time after the cycle time or more than
+//!   [`MAX_DETECTION_AGE_S`] before it is dropped and counted
 //!   ([`TrackerReport::invalid`]).
 //! - A second detection with an id already seen this cycle is dropped and
 //!   counted ([`TrackerReport::duplicates`]).
@@ -89,6 +90,11 @@ use crate::error::{check_non_negative, check_positive, check_range, AesError};
 use crate::limits::{MAX_SPEED_MPS, MAX_TRACKS};
 use crate::math::{abs, atan2, hypot, sqrt};
 use crate::target::{Target, TargetKind};
+
+/// Oldest measurement accepted, s before the cycle time: a sensor pipeline
+/// delivers within a few hundred milliseconds; an older time stamp is a
+/// fault (and would be predicted over an unbounded time).
+pub const MAX_DETECTION_AGE_S: f64 = 1.0;
 
 /// Largest box side accepted in a detection, m.
 pub const MAX_BOX_SIDE_M: f64 = 50.0;
@@ -574,6 +580,7 @@ impl TargetTracker {
         let side_ok = |s: f64| (0.0..=MAX_BOX_SIDE_M).contains(&s);
         finite
             && d.time_s <= now_s
+            && now_s - d.time_s <= MAX_DETECTION_AGE_S
             && abs(d.x_m) <= r
             && abs(d.y_m) <= r
             && hypot(d.vx_mps, d.vy_mps) <= MAX_SPEED_MPS
@@ -852,6 +859,14 @@ mod tests {
         let r = tr.update(&mut state, 40.0 * DT, &[]);
         assert_eq!(r.deleted, 1);
         assert!(state.tracks().is_empty());
+        // A measurement older than MAX_DETECTION_AGE_S is a fault: refused.
+        let mut old = d(1.0);
+        old.time_s = 1.0 - MAX_DETECTION_AGE_S - 1e-9;
+        let r = tr.update(&mut state, 1.0, &[old]);
+        assert_eq!((r.invalid, r.created), (1, 0));
+        old.time_s = 1.0 - MAX_DETECTION_AGE_S;
+        let r = tr.update(&mut state, 1.0, &[old]);
+        assert_eq!((r.invalid, r.created), (0, 1));
     }
 
     #[test]

@@ -115,12 +115,10 @@ pub struct Tuning {
     /// AEB baseline's TTC margin).
     #[serde(default = "default_brake_margin_s")]
     pub brake_margin_s: f64,
-    /// How long the threat must be gone before braking the AES holds is
-    /// released, s ([`crate::policy`]). Optional in a file (default 1 s: an
-    /// AEB holds its brakes to standstill; the AES releases earlier only
-    /// when the threat has been gone for longer than the transient misses
-    /// of the constant-curvature prediction of a car braking in a curve,
-    /// 0.66 s at 100 km/h on R 300 m, μ 1.2, in `safety_families.rs`).
+    /// How long the threat must be gone, with the car at standstill, before
+    /// the braking the AES holds is released, s ([`crate::policy`]: held
+    /// braking is never released while the car moves, as an AEB brakes to
+    /// standstill). Optional in a file (default 1 s).
     #[serde(default = "default_brake_release_time_s")]
     pub brake_release_time_s: f64,
 

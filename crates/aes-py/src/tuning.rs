@@ -264,7 +264,7 @@ py_record! {
         intervention_policy: &'static str = s.inner.intervention_policy.as_str() => policy_word;
         /// Decision margin of the last-moment braking, s, in [0, 2].
         brake_margin_s: f64 = s.inner.brake_margin_s => real;
-        /// How long the threat must be gone before the braking the AES holds is released, s, in [0, 5].
+        /// How long the threat must be gone, at standstill, before the braking the AES holds is released, s, in [0, 5] (never while the car moves).
         brake_release_time_s: f64 = s.inner.brake_release_time_s => real;
         /// Heading uncertainty ε of a moving target's prediction, rad, in [0, 0.5]: the checks of an evasive path widen each target's box by v·τ·tan ε per side.
         target_heading_uncertainty_rad: f64 = s.inner.target_heading_uncertainty_rad => real;

@@ -66,10 +66,15 @@ pub const MOVING_SPEED_MPS: f64 = 0.1;
 /// Floor of the tracker's measurement noise σ_p (m) and σ_v (m/s).
 pub const MIN_TRACKER_NOISE: f64 = 0.01;
 
-/// A track without detections is dropped after this time, s: the sensor
-/// model has no dropouts inside its coverage, so a target that leaves the
-/// field of view is forgotten at once, as without the tracker.
-pub const COAST_TIMEOUT_S: f64 = 0.005;
+/// A track without detections is dropped after this time, s. The sensor
+/// model has no dropouts inside its coverage, so a track coasts only when
+/// its target left the coverage: a car the ego passes leaves the forward
+/// field of view when it is alongside, where an evasion would go. It stays
+/// known for this long, predicted at constant velocity with its box grown
+/// by the covariance (forgotten at once, the evasion could swerve into a
+/// car that was seen seconds before). 2 s: the post-manoeuvre horizon, and
+/// at 10 m/s closing speed the 20 m a passed car needs to fall behind.
+pub const COAST_TIMEOUT_S: f64 = 2.0;
 
 /// A track's box grows by this many position standard deviations on each
 /// side.

@@ -190,6 +190,7 @@ impl Aes {
                 evading,
                 evasion_aborted: ctx.evasion_aborted,
                 driver_brake_override: input.driver_brake_override,
+                speed_mps: input.ego.speed_mps,
                 dt_s: self.config.cycle_dt_s,
                 release_time_s: self.config.tuning.brake_release_time_s,
             },
