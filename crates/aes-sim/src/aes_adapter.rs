@@ -20,7 +20,10 @@
 //!   targets (so that the collision check sees a parked car on the road);
 //!   [`core_target`] is the untracked mapping (kept for callers);
 //! - drivable space: the road edges relative to the CoG
-//!   ([`crate::interface::RoadGeometry`]), strips of
+//!   ([`crate::interface::RoadGeometry`]); with a sensor without rear and
+//!   side coverage (`sensor.rear_side_range_m = 0`) the edges of the ego's
+//!   own lane ([`AesController::lateral_limits_m`]: space nobody can see is
+//!   not drivable); strips of
 //!   [`aes_core::drivable::DEFAULT_STRIP_WIDTH_M`], length
 //!   [`DRIVABLE_LENGTH_M`] (shortened on curved roads so that |κ|·length ≤
 //!   1.5), curvature at the ego's offset; each sensed obstacle blocks its
@@ -55,7 +58,7 @@ use aes_core::target_tracker::{
 };
 
 use crate::error::SimError;
-use crate::interface::{ActuatorRequest, Controller, ControllerInput};
+use crate::interface::{ActuatorRequest, Controller, ControllerInput, RoadGeometry};
 use crate::perception::SensedTarget;
 use crate::scenario::{ControlMode, Scenario};
 
@@ -130,6 +133,10 @@ pub struct AesController {
     tracker_report: TrackerReport,
     last: Option<StepOutput>,
     stepped: bool,
+    /// The sensor covers the space beside and behind the ego
+    /// (`sensor.rear_side_range_m > 0`); without, the drivable space is the
+    /// ego's own lane ([`Self::drivable`]).
+    rear_side_covered: bool,
 }
 
 impl AesController {
@@ -169,6 +176,7 @@ impl AesController {
             tracker_report: TrackerReport::default(),
             last: None,
             stepped: false,
+            rear_side_covered: sensor.rear_side_range_m > 0.0,
         })
     }
 
@@ -262,8 +270,38 @@ impl AesController {
         dropped
     }
 
+    /// The lateral limits (left, right) of the drivable space relative to
+    /// the CoG, m: the road's edges; without rear and side coverage, the
+    /// edges of the ego's own lane (the lane whose centre, at a multiple of
+    /// the lane width from the reference line, is nearest the CoG), within
+    /// the road. Space nobody has seen is not drivable: a car alongside or
+    /// overtaking in the next lane is invisible to a forward sensor, and an
+    /// evasion into that lane could hit it (issue #13).
+    #[must_use]
+    pub fn lateral_limits_m(road: &RoadGeometry, rear_side_covered: bool) -> (f64, f64) {
+        let (left, right) = (road.left_edge_offset_m, road.right_edge_offset_m);
+        let w = road.lane_width_m;
+        if rear_side_covered || !(w > 0.0) {
+            return (left, right);
+        }
+        let d = road.lateral_offset_m;
+        let centre = libm::round(d / w) * w - d;
+        let (lane_left, lane_right) = (centre + 0.5 * w, centre - 0.5 * w);
+        (
+            if lane_left < left { lane_left } else { left },
+            if lane_right > right {
+                lane_right
+            } else {
+                right
+            },
+        )
+    }
+
     /// The drivable space of this cycle (see the module docs).
-    fn drivable(input: &ControllerInput) -> Result<DrivableSpace, aes_core::AesError> {
+    fn drivable(
+        input: &ControllerInput,
+        rear_side_covered: bool,
+    ) -> Result<DrivableSpace, aes_core::AesError> {
         let road = &input.road;
         let k = road.curvature_per_m;
         let length = if abs(k) * DRIVABLE_LENGTH_M > 1.5 {
@@ -271,13 +309,8 @@ impl AesController {
         } else {
             DRIVABLE_LENGTH_M
         };
-        let mut space = DrivableSpace::new(
-            road.left_edge_offset_m,
-            road.right_edge_offset_m,
-            DEFAULT_STRIP_WIDTH_M,
-            length,
-            k,
-        )?;
+        let (left_m, right_m) = Self::lateral_limits_m(road, rear_side_covered);
+        let mut space = DrivableSpace::new(left_m, right_m, DEFAULT_STRIP_WIDTH_M, length, k)?;
         for o in &input.obstacles {
             let obb = aes_core::geometry::Obb::from_validated(
                 o.x_m,
@@ -317,7 +350,7 @@ impl Controller for AesController {
     fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest {
         let dropped = self.fill_targets(t_s, input);
         self.stepped = false;
-        let drivable = match Self::drivable(input) {
+        let drivable = match Self::drivable(input, self.rear_side_covered) {
             Ok(space) => space,
             Err(e) => {
                 // The road cannot be expressed as a drivable space (e.g. the

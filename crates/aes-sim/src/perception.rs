@@ -3,10 +3,15 @@
 //!
 //! Sampled once per controller cycle. A target is *visible* when at least
 //! `min_visible_points` of its five probe points (four corners and centre)
-//! are within range, inside the horizontal field of view (bearing from the
-//! sensor within ±FOV/2 of the ego's heading) and in line of sight: the
-//! segment from the sensor to the point crosses no occluding static box
-//! (exact segment–box test). So a pedestrian behind a parked car appears
+//! are covered: within range, inside the horizontal field of view (bearing
+//! from the sensor within ±FOV/2 of the ego's heading) and in line of
+//! sight: the segment from the sensor to the point crosses no occluding
+//! static box (exact segment–box test); or in the **rear and side
+//! coverage** (the corner radars of a blind-spot / lane-change assistant):
+//! behind the main sensor's mount (vehicle x ≤ mount x), within
+//! `rear_side_range_m` of the ego's centre of gravity and in line of sight
+//! from it. A car driving alongside or overtaking, which the forward
+//! sensor never sees, is covered there. So a pedestrian behind a parked car appears
 //! only once a corner of it has emerged. Targets do not occlude each other.
 //!
 //! A visible target is measured in the world frame with additive Gaussian
@@ -153,6 +158,7 @@ pub struct Perception {
     mount_y_m: f64,
     range_m: f64,
     half_fov_rad: f64,
+    rear_side_range_m: f64,
     position_noise_std_m: f64,
     velocity_noise_std_mps: f64,
     min_visible_points: usize,
@@ -190,6 +196,7 @@ impl Perception {
             mount_y_m: sensor.mount_y_m,
             range_m: sensor.range_m,
             half_fov_rad: 0.5 * sensor.field_of_view_rad,
+            rear_side_range_m: sensor.rear_side_range_m,
             position_noise_std_m: sensor.position_noise_std_m,
             velocity_noise_std_mps: sensor.velocity_noise_std_mps,
             min_visible_points: usize::try_from(sensor.min_visible_points).unwrap_or(1),
@@ -212,10 +219,50 @@ impl Perception {
         ego.to_world(self.mount_x_m, self.mount_y_m)
     }
 
-    /// Whether a world point is within range and field of view and not
-    /// hidden behind an occluding obstacle.
+    /// Range of the rear and side coverage, m (0: none).
+    #[must_use]
+    pub fn rear_side_range_m(&self) -> f64 {
+        self.rear_side_range_m
+    }
+
+    /// Whether a world point is covered (module docs): by the main sensor,
+    /// or by the rear and side coverage.
     #[must_use]
     pub fn point_visible(
+        &self,
+        ego: &Pose,
+        obstacles: &[WorldObstacle],
+        x_m: f64,
+        y_m: f64,
+    ) -> bool {
+        self.point_visible_ahead(ego, obstacles, x_m, y_m)
+            || self.point_visible_rear_side(ego, obstacles, x_m, y_m)
+    }
+
+    /// Whether a world point is behind the main sensor's mount, within the
+    /// rear and side range of the CoG and in line of sight from it.
+    fn point_visible_rear_side(
+        &self,
+        ego: &Pose,
+        obstacles: &[WorldObstacle],
+        x_m: f64,
+        y_m: f64,
+    ) -> bool {
+        if !(self.rear_side_range_m > 0.0) {
+            return false;
+        }
+        let (xv, _) = ego.to_vehicle(x_m, y_m);
+        if !(xv <= self.mount_x_m) || hypot(x_m - ego.x_m, y_m - ego.y_m) > self.rear_side_range_m {
+            return false;
+        }
+        !obstacles
+            .iter()
+            .any(|o| o.occludes && segment_intersects_obb(&o.obb, (ego.x_m, ego.y_m), (x_m, y_m)))
+    }
+
+    /// Whether a world point is within the main sensor's range and field of
+    /// view and not hidden behind an occluding obstacle.
+    fn point_visible_ahead(
         &self,
         ego: &Pose,
         obstacles: &[WorldObstacle],

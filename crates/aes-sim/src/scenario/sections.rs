@@ -142,6 +142,14 @@ pub struct Sensor {
     /// Seed of the noise generator. Default 0.
     #[serde(default)]
     pub seed: u64,
+    /// Range of the rear and side coverage, m (the corner radars of a
+    /// blind-spot / lane-change assistant): every point behind the main
+    /// sensor's mount (vehicle x ≤ `mount_x_m`) within this distance of the
+    /// ego's centre of gravity and in line of sight from it is covered, with
+    /// the same noise and latency. 0: no such coverage (the AES then treats
+    /// the lanes beside the ego as occupied, `aes_adapter`). Default 40.
+    #[serde(default = "default_rear_side_range")]
+    pub rear_side_range_m: f64,
     /// How many of a target's five probe points (four corners and centre)
     /// must be in the field of view and in line of sight. Default 1.
     #[serde(default = "default_min_visible")]
@@ -160,6 +168,7 @@ impl Default for Sensor {
             latency_s: 0.0,
             seed: 0,
             min_visible_points: default_min_visible(),
+            rear_side_range_m: default_rear_side_range(),
         }
     }
 }
@@ -300,6 +309,9 @@ fn default_range() -> f64 {
 }
 fn default_fov() -> f64 {
     1.0
+}
+fn default_rear_side_range() -> f64 {
+    40.0
 }
 fn default_min_visible() -> u32 {
     1

@@ -169,6 +169,13 @@ impl Scenario {
             "m/s",
         )?;
         c.range("sensor.latency_s", s.latency_s, 0.0, 2.0, "s")?;
+        c.range(
+            "sensor.rear_side_range_m",
+            s.rear_side_range_m,
+            0.0,
+            200.0,
+            "m",
+        )?;
         if !(1..=5).contains(&s.min_visible_points) {
             return Err(c.err("sensor.min_visible_points", "must be in [1, 5]"));
         }
