@@ -25,8 +25,9 @@
 //!   own lane ([`AesController::lateral_limits_m`]: space nobody can see is
 //!   not drivable); strips of
 //!   [`aes_core::drivable::DEFAULT_STRIP_WIDTH_M`], length
-//!   [`DRIVABLE_LENGTH_M`] (shortened on curved roads so that |κ|·length ≤
-//!   1.5), curvature at the ego's offset; each sensed obstacle blocks its
+//!   [`AesController::drivable_length_m`] ([`DRIVABLE_LENGTH_M`], shortened
+//!   on curved roads so that |κ|·(length + rear extent) ≤ 1.5), curvature at
+//!   the ego's offset; each sensed obstacle blocks its
 //!   bounding (s, d) rectangle relative to the ego;
 //! - heading to road, μ (the road's), the measured (actual) road-wheel
 //!   angle (the AES's "measured road-wheel angle": the actuator output while
@@ -47,7 +48,7 @@
 use std::borrow::Cow;
 
 use aes_core::aes::{Aes, AesConfig, EgoState, Faults, StepInput, StepOutput};
-use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M};
+use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M, REAR_EXTENT_M};
 use aes_core::math::{abs, atan2, hypot, sin_cos};
 use aes_core::policy::Intervention;
 use aes_core::road::to_road;
@@ -297,6 +298,28 @@ impl AesController {
         )
     }
 
+    /// Length of the drivable space on a road of curvature `k`, m: at most
+    /// [`DRIVABLE_LENGTH_M`], shortened on a curve so that the space with
+    /// its rear extent turns by at most 1.5 rad (`DrivableSpace::new` needs
+    /// |κ|·(length + [`REAR_EXTENT_M`]) ≤ π/2), and at least 1 m. Before,
+    /// the shortening left out the rear extent, and on every curve of radius
+    /// below 283 m the core refused the space: the AES did not run at all,
+    /// not even its braking (`aes_unavailable_reason` road_curvature_per_m).
+    #[must_use]
+    pub fn drivable_length_m(k: f64) -> f64 {
+        let turn_limited = 1.5 / abs(k) - REAR_EXTENT_M;
+        let length = if turn_limited < DRIVABLE_LENGTH_M {
+            turn_limited
+        } else {
+            DRIVABLE_LENGTH_M
+        };
+        if length > 1.0 {
+            length
+        } else {
+            1.0
+        }
+    }
+
     /// The drivable space of this cycle (see the module docs).
     fn drivable(
         input: &ControllerInput,
@@ -304,11 +327,7 @@ impl AesController {
     ) -> Result<DrivableSpace, aes_core::AesError> {
         let road = &input.road;
         let k = road.curvature_per_m;
-        let length = if abs(k) * DRIVABLE_LENGTH_M > 1.5 {
-            1.5 / abs(k)
-        } else {
-            DRIVABLE_LENGTH_M
-        };
+        let length = Self::drivable_length_m(k);
         let (left_m, right_m) = Self::lateral_limits_m(road, rear_side_covered);
         let mut space = DrivableSpace::new(left_m, right_m, DEFAULT_STRIP_WIDTH_M, length, k)?;
         for o in &input.obstacles {

@@ -187,7 +187,9 @@ pub fn run_point(p: &Point) -> Outcome {
         aeb_impact_mps: b.impact_speed_mps.unwrap_or(0.0),
         evaded: intervention.iter().any(|c| *c >= 2.5),
         braked: intervention.iter().any(|c| (*c - 2.0).abs() < 0.5),
-        off: state.iter().skip(1).any(|c| *c == 0.0),
+        // Off, or not running at all (the adapter could not express the
+        // road, the core refused an input): "silently off" either way.
+        off: state.iter().skip(1).any(|c| *c == 0.0) || s.aes_unavailable_cycles > 0,
         departure_m: s.max_road_departure_m,
     }
 }
@@ -345,6 +347,37 @@ fn stationary_on_a_curve_family() {
         &[1.0 / 300.0],
     );
     check_family("stationary, curve", &points);
+}
+
+/// Stationary targets on tight left-hand curves (radius 60–150 m, where
+/// the AES used not to run at all: the adapter's drivable space left out
+/// the space's rear extent and the core refused it).
+#[test]
+fn stationary_on_tight_curves_family() {
+    // (A scenario must stay within 0.9 half-turns of the road: the faster
+    // runs are on the wider curves.)
+    let mut points = grid(
+        &[30.0],
+        &[Target::StoppedCar, Target::Object],
+        &[Detection::Early, Detection::Late],
+        &[0.7, 1.2],
+        &[1.0 / 60.0],
+    );
+    points.extend(grid(
+        &[50.0],
+        &[Target::StoppedCar, Target::Object],
+        &[Detection::Early, Detection::Late],
+        &[0.7, 1.2],
+        &[1.0 / 100.0],
+    ));
+    points.extend(grid(
+        &[50.0, 70.0],
+        &[Target::StoppedCar, Target::Object],
+        &[Detection::Early, Detection::Late],
+        &[0.7, 1.2],
+        &[1.0 / 150.0],
+    ));
+    check_family("stationary, tight curves", &points);
 }
 
 /// Crossing vulnerable road users, straight road, and two on a curve.
