@@ -369,17 +369,23 @@ impl Controller for AesController {
     fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest {
         let dropped = self.fill_targets(t_s, input);
         self.stepped = false;
-        let drivable = match Self::drivable(input, self.rear_side_covered) {
-            Ok(space) => space,
-            Err(e) => {
-                // The road cannot be expressed as a drivable space (e.g. the
-                // ego off the road): the AES cannot run, and says so.
-                return ActuatorRequest {
-                    status: vec![("aes.adapter_no_drivable_space".into(), 1.0)],
-                    unavailable_reason: Some(e.field()),
-                    ..ActuatorRequest::default()
-                };
-            }
+        // The road cannot be expressed as a drivable space (e.g. the ego off
+        // the road): no evasion is possible, but the braking must still
+        // work (an AEB needs no road). The AES runs on a space no path fits
+        // in (a 2 m × 1 m straight patch at the CoG), and the run says why
+        // it could not evade.
+        let (drivable, no_space) = match Self::drivable(input, self.rear_side_covered) {
+            Ok(space) => (space, None),
+            Err(e) => match DrivableSpace::new(1.0, -1.0, DEFAULT_STRIP_WIDTH_M, 1.0, 0.0) {
+                Ok(space) => (space, Some(e.field())),
+                Err(_) => {
+                    return ActuatorRequest {
+                        status: vec![("aes.adapter_no_drivable_space".into(), 1.0)],
+                        unavailable_reason: Some(e.field()),
+                        ..ActuatorRequest::default()
+                    };
+                }
+            },
         };
         let e = &input.ego;
         let step_input = StepInput {
@@ -419,8 +425,14 @@ impl Controller for AesController {
             road_wheel_angle_rad: steers.then_some(out.steering_angle_rad),
             brake_force_n: out.brake_forces_n,
             intervening: out.state.is_intervening(),
-            unavailable_reason: out.unavailable_reason,
-            status: AesStatus::of(&out, dropped).channels().collect(),
+            unavailable_reason: no_space.or(out.unavailable_reason),
+            status: {
+                let mut status: Vec<_> = AesStatus::of(&out, dropped).channels().collect();
+                if no_space.is_some() {
+                    status.push(("aes.adapter_no_drivable_space".into(), 1.0));
+                }
+                status
+            },
         }
     }
 }
