@@ -300,12 +300,8 @@ def main() -> int:
         sections.append(protocol_section(doc, f"img/ncap-{p}.png"))
     state = (
         'The AES brakes as well as steers (brake first: last-moment and mitigation braking, evasion only '
-        'where braking can no longer avoid; `docs/paper-notes.md`, rows 24-28). **Open defect: car-to-car and'
-        " motorcycle rear tests with a braking target (CCRb, CMRb)**: the simulator's tracker is constant-"
-        'velocity and hands the AES every target with zero acceleration, so the braking assessment predicts '
-        'the braking lead car at constant speed and brakes too late (the AEB-only car, which compares TTC '
-        'with its stopping time, avoids). The fix is an acceleration estimate (a constant-acceleration track '
-        "model) feeding the targets' `accel_mps2`."
+        'where braking can no longer avoid; `docs/paper-notes.md`, rows 24-29). The AEB-only column is the '
+        'braking reference.'
     )
     if "2026" in protocols:
         sections.append(in_lane_section(IN_LANE_TOLERANCE_M, progress=not args.quiet))

@@ -124,6 +124,66 @@ pub fn core_target(t: &SensedTarget) -> Target {
     }
 }
 
+/// Window over which a track's deceleration is estimated, s.
+pub const DECELERATION_WINDOW_S: f64 = 0.3;
+
+/// Decelerations below this are taken as noise (0), m/s².
+pub const DECELERATION_DEADBAND_MPS2: f64 = 1.0;
+
+/// Largest deceleration estimated, m/s².
+pub const MAX_DECELERATION_MPS2: f64 = 12.0;
+
+/// The longitudinal acceleration handed to the AES for track `id` at
+/// `t_s` with tracked speed `speed_mps`, m/s² (≤ 0): the slope of the
+/// tracked speed over the last [`DECELERATION_WINDOW_S`], once the window
+/// is at least half full; 0 inside the deadband, 0 for an accelerating
+/// track (its constant-velocity prediction is the conservative one for a
+/// car ahead), at most [`MAX_DECELERATION_MPS2`]. The tracker is
+/// constant-velocity; without this a braking lead car was predicted at
+/// its current speed, and the braking assessment braked too late (Euro
+/// NCAP CCRb and CMRb, where the AEB-only car avoids).
+fn deceleration_mps2(
+    history: &mut Vec<(u32, std::collections::VecDeque<(f64, f64)>)>,
+    id: u32,
+    t_s: f64,
+    speed_mps: f64,
+) -> f64 {
+    let index = match history.iter().position(|(i, _)| *i == id) {
+        Some(index) => index,
+        None => {
+            history.push((id, std::collections::VecDeque::new()));
+            history.len() - 1
+        }
+    };
+    let Some((_, samples)) = history.get_mut(index) else {
+        return 0.0;
+    };
+    samples.push_back((t_s, speed_mps));
+    // Keep one sample at or before the window's start.
+    while samples.len() > 2
+        && samples
+            .get(1)
+            .is_some_and(|(t, _)| t_s - *t >= DECELERATION_WINDOW_S)
+    {
+        samples.pop_front();
+    }
+    let Some(&(t0, v0)) = samples.front() else {
+        return 0.0;
+    };
+    let span = t_s - t0;
+    if !(span >= 0.5 * DECELERATION_WINDOW_S) {
+        return 0.0;
+    }
+    let a = (speed_mps - v0) / span;
+    if !a.is_finite() || a > -DECELERATION_DEADBAND_MPS2 {
+        0.0
+    } else if a < -MAX_DECELERATION_MPS2 {
+        -MAX_DECELERATION_MPS2
+    } else {
+        a
+    }
+}
+
 /// The AES as a simulator controller.
 #[derive(Clone, Debug)]
 pub struct AesController {
@@ -132,6 +192,9 @@ pub struct AesController {
     tracker: TargetTracker,
     tracks: TrackerState,
     tracker_report: TrackerReport,
+    /// Per track id: its recent (time, speed) samples, for the deceleration
+    /// estimate ([`decelerations`]).
+    speed_history: Vec<(u32, std::collections::VecDeque<(f64, f64)>)>,
     last: Option<StepOutput>,
     stepped: bool,
     /// The sensor covers the space beside and behind the ego
@@ -178,6 +241,7 @@ impl AesController {
             last: None,
             stepped: false,
             rear_side_covered: sensor.rear_side_range_m > 0.0,
+            speed_history: Vec::new(),
         })
     }
 
@@ -246,8 +310,19 @@ impl AesController {
             .collect();
         self.tracker_report = self.tracker.update(&mut self.tracks, t_s, &detections);
         let mut dropped: usize = 0;
-        for out in self.tracks.targets_at(self.tracker.config(), t_s) {
-            let g = out.target;
+        let outputs: Vec<_> = self.tracks.targets_at(self.tracker.config(), t_s).collect();
+        self.speed_history
+            .retain(|(id, _)| outputs.iter().any(|o| o.id == *id));
+        for out in outputs {
+            let accel_mps2 = if out.stationary {
+                0.0
+            } else {
+                deceleration_mps2(&mut self.speed_history, out.id, t_s, out.target.speed_mps)
+            };
+            let g = Target {
+                accel_mps2,
+                ..out.target
+            };
             let (dx, dy) = (g.x_m - e.x_m, g.y_m - e.y_m);
             let margin = 2.0 * BOX_MARGIN_SIGMAS * out.position_std_m();
             let target = Target {
