@@ -52,7 +52,8 @@
 use heapless::Vec;
 
 use crate::collision::path_check::{
-    check_end_time_s, check_path_until, check_sample, ego_body_at, ego_boxes_from, TargetInstant,
+    check_end_time_s, check_path_until, check_sample, ego_body_at, ego_boxes_from,
+    HeadingUncertainty, TargetInstant,
 };
 use crate::collision::time_grid::TimeGrid;
 use crate::collision::StageCounts;
@@ -335,18 +336,14 @@ pub fn evaluate_paths(
     let mut shared: Vec<TargetInstant, MAX_TARGETS> = Vec::new();
     let mut shared_key: Option<(f64, f64)> = None;
     let mut own: Vec<TargetInstant, MAX_TARGETS> = Vec::new();
+    let uncertainty = HeadingUncertainty::new(tuning.target_heading_uncertainty_rad);
     let fill = |buffer: &mut Vec<TargetInstant, MAX_TARGETS>, t: f64, h: f64| {
         buffer.clear();
         for tracked in targets.iter() {
             // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
             // stops early.
             if buffer
-                .push(TargetInstant::new(
-                    tracked,
-                    t,
-                    h,
-                    tuning.target_heading_uncertainty_rad,
-                ))
+                .push(TargetInstant::new(tracked, t, h, &uncertainty))
                 .is_err()
             {
                 break;

@@ -329,22 +329,18 @@ pub(crate) struct TargetInstant {
 impl TargetInstant {
     /// `tracked` at prediction time `tau_s`, grown over ±`half_window_s`,
     /// and widened by its prediction uncertainty for a heading known to
-    /// within `heading_uncertainty_rad` ([`heading_uncertainty_widening_m`];
-    /// 0 for the nominal prediction).
+    /// within `uncertainty` ([`HeadingUncertainty::widening_m`]; none for
+    /// the nominal prediction).
     pub(crate) fn new(
         tracked: &crate::target::TrackedTarget,
         tau_s: f64,
         half_window_s: f64,
-        heading_uncertainty_rad: f64,
+        uncertainty: &HeadingUncertainty,
     ) -> Self {
         let pose = tracked.pose_at(tau_s);
         let bound = tracked.motion_bound(tau_s - half_window_s, tau_s + half_window_s);
         let mut growth = swept_growth(&bound, pose.half_length_m, pose.half_width_m, half_window_s);
-        growth.lateral_m += heading_uncertainty_widening_m(
-            bound.speed_mps,
-            tau_s + half_window_s,
-            heading_uncertainty_rad,
-        );
+        growth.lateral_m += uncertainty.widening_m(bound.speed_mps, tau_s + half_window_s);
         Self {
             pose,
             grown: PreparedObb::new(grown(&pose, &growth)),
@@ -363,12 +359,40 @@ pub fn heading_uncertainty_widening_m(
     tau_s: f64,
     heading_uncertainty_rad: f64,
 ) -> f64 {
-    let (sin, cos) = crate::math::sin_cos(heading_uncertainty_rad);
-    let w = abs(speed_mps) * tau_s * sin / cos;
-    if w.is_finite() && w > 0.0 && heading_uncertainty_rad > 0.0 {
-        w
-    } else {
-        0.0
+    HeadingUncertainty::new(heading_uncertainty_rad).widening_m(speed_mps, tau_s)
+}
+
+/// A heading uncertainty ε with its sine and cosine, computed once per
+/// check (not once per target and sample).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct HeadingUncertainty {
+    rad: f64,
+    sin: f64,
+    cos: f64,
+}
+
+impl HeadingUncertainty {
+    /// ε = `rad`; ε ≤ 0 (or NaN) widens nothing, without a sine.
+    pub(crate) fn new(rad: f64) -> Self {
+        let (sin, cos) = if rad > 0.0 {
+            crate::math::sin_cos(rad)
+        } else {
+            (0.0, 1.0)
+        };
+        Self { rad, sin, cos }
+    }
+
+    /// [`heading_uncertainty_widening_m`] for this ε, m.
+    pub(crate) fn widening_m(&self, speed_mps: f64, tau_s: f64) -> f64 {
+        if !(self.rad > 0.0) {
+            return 0.0;
+        }
+        let w = abs(speed_mps) * tau_s * self.sin / self.cos;
+        if w.is_finite() && w > 0.0 {
+            w
+        } else {
+            0.0
+        }
     }
 }
 
@@ -549,6 +573,7 @@ fn check_path_span(
         min_distance_per_sample_m: Vec::new(),
         grid,
     };
+    let uncertainty = HeadingUncertainty::new(heading_uncertainty_rad);
     let mut instants: Vec<TargetInstant, { crate::limits::MAX_TARGETS }> = Vec::new();
     for t in grid.times() {
         let sample = path.sample_at(t);
@@ -560,7 +585,7 @@ fn check_path_span(
             // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
             // stops early.
             if instants
-                .push(TargetInstant::new(tracked, tau, h, heading_uncertainty_rad))
+                .push(TargetInstant::new(tracked, tau, h, &uncertainty))
                 .is_err()
             {
                 break;
@@ -650,6 +675,7 @@ pub fn check_path_monitored(
         }
     }
     // 2. The accepted grid's samples from now on.
+    let uncertainty = HeadingUncertainty::new(tuning.target_heading_uncertainty_rad);
     let mut instants: Vec<TargetInstant, { crate::limits::MAX_TARGETS }> = Vec::new();
     for t in grid.times().filter(|t| *t >= now) {
         let sample = path.sample_at(t);
@@ -661,12 +687,7 @@ pub fn check_path_monitored(
             // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
             // stops early.
             if instants
-                .push(TargetInstant::new(
-                    tracked,
-                    tau,
-                    h,
-                    tuning.target_heading_uncertainty_rad,
-                ))
+                .push(TargetInstant::new(tracked, tau, h, &uncertainty))
                 .is_err()
             {
                 break;
