@@ -53,7 +53,7 @@ use heapless::Vec;
 
 use crate::collision::path_check::{
     check_end_time_s, check_path_until, check_sample, ego_body_at, ego_boxes_from,
-    HeadingUncertainty, TargetInstant,
+    evasive_lateral_allowance_m, HeadingUncertainty, TargetInstant,
 };
 use crate::collision::time_grid::TimeGrid;
 use crate::collision::StageCounts;
@@ -263,6 +263,9 @@ pub fn evaluate_path(
 struct Lane<'a> {
     path: &'a Path,
     grid: TimeGrid,
+    /// The ego's inflation in the collision check: the safety margin and
+    /// the lateral allowance ([`evasive_lateral_allowance_m`]).
+    margins_m: (f64, f64),
     /// The previous sample and its bare body (drivable-space check).
     previous: Option<(PathSample, Obb)>,
     drivable_exit_time_s: Option<f64>,
@@ -316,6 +319,10 @@ pub fn evaluate_paths(
             .push(Lane {
                 path,
                 grid,
+                margins_m: (
+                    tuning.safety_margin_m,
+                    evasive_lateral_allowance_m(path, tuning),
+                ),
                 previous: None,
                 drivable_exit_time_s: None,
                 drivable_done: false,
@@ -328,7 +335,6 @@ pub fn evaluate_paths(
             })
             .map_err(|_| capacity)?;
     }
-    let margin = tuning.safety_margin_m;
     let radius = body_radius_m(vehicle);
     let d_ref = tuning.proximity_reference_distance_m;
     // The targets at the last shared instant (time, half window) and at an
@@ -402,7 +408,8 @@ pub fn evaluate_paths(
                 fill(&mut own, t, h);
                 &own
             };
-            let (swept_bare, ego) = ego_boxes_from(lane.path, &sample, &bare, vehicle, margin, h);
+            let (swept_bare, ego) =
+                ego_boxes_from(lane.path, &sample, &bare, vehicle, lane.margins_m, h);
             let (hit, nearest) = check_sample(&swept_bare, &ego, instants, &mut lane.counts);
             let w = trapezoid_weight(&lane.grid, k);
             lane.proximity_sum += w * exp(-nearest / d_ref);

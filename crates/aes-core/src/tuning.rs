@@ -130,6 +130,24 @@ pub struct Tuning {
     /// car at 20 m/s tracked with σ_v ≈ 0.3 m/s).
     #[serde(default = "default_target_heading_uncertainty_rad")]
     pub target_heading_uncertainty_rad: f64,
+
+    // ---- the tracking-error bound (rejection, ranking and monitoring of evasive paths) ----
+    /// Effective lag T of the car's lateral response to an evasive path at
+    /// 20 m/s, s (T² grows in proportion to the speed): the collision checks
+    /// of an evasive path inflate the ego by the larger of `safety_margin_m`
+    /// and the tracking-error bound T²·(v/20 m/s)·a_y,peak
+    /// ([`crate::collision::path_check::tracking_error_bound_m`];
+    /// docs/paper-notes.md, "Tracking-error bound"). Optional in a file
+    /// (default 0.225 s, identified on the closed loop of the passenger car:
+    /// max |y_e| ≤ 0.0023 s³/m · v · a_y,peak over 50–120 km/h, μ 0.3–1.1,
+    /// with 10 % on top;
+    /// 0 turns the bound off).
+    #[serde(default = "default_tracking_lag_s")]
+    pub tracking_lag_s: f64,
+}
+
+fn default_tracking_lag_s() -> f64 {
+    0.225
 }
 
 fn default_brake_release_time_s() -> f64 {
@@ -231,6 +249,7 @@ impl Tuning {
             brake_margin_s: default_brake_margin_s(),
             brake_release_time_s: default_brake_release_time_s(),
             target_heading_uncertainty_rad: default_target_heading_uncertainty_rad(),
+            tracking_lag_s: default_tracking_lag_s(),
         }
     }
 
@@ -457,6 +476,13 @@ impl Tuning {
             0.0,
             0.5,
             "must be in [0, 0.5] rad",
+        )?;
+        check_range(
+            "tracking_lag_s",
+            self.tracking_lag_s,
+            0.0,
+            1.0,
+            "must be in [0, 1] s",
         )?;
         Ok(())
     }

@@ -177,6 +177,7 @@ fn all_fields_are_bound(t: &Tuning) {
         brake_margin_s: _,
         brake_release_time_s: _,
         target_heading_uncertainty_rad: _,
+        tracking_lag_s: _,
     } = t;
 }
 
@@ -268,6 +269,8 @@ py_record! {
         brake_release_time_s: f64 = s.inner.brake_release_time_s => real;
         /// Heading uncertainty ε of a moving target's prediction, rad, in [0, 0.5]: the checks of an evasive path widen each target's box by v·τ·tan ε per side.
         target_heading_uncertainty_rad: f64 = s.inner.target_heading_uncertainty_rad => real;
+        /// Effective lag T of the car's lateral response to an evasive path, s, in [0, 1]: the collision checks of an evasive path inflate the ego by the tracking-error bound T²·a_y,peak on top of safety_margin_m (0 turns it off).
+        tracking_lag_s: f64 = s.inner.tracking_lag_s => real;
     }
     methods {
         #[new]

@@ -194,22 +194,14 @@ pub fn run_point(p: &Point) -> Outcome {
     }
 }
 
-/// Points that still fail, with the reason, until issue #12 items 4–5
-/// (branches `endgame`, `self-model`) land: at μ = 0.7 and 70 km/h with a
-/// late detection the selected evasive path demands a lateral acceleration
-/// at the friction limit (a_y threshold 8 m/s² > μg = 6.9 m/s²); the car
-/// lags the path by up to 0.33 m, beyond the 0.1 m safety margin, and hits
-/// the target's corner at 17 m/s, where the AEB-only car, braking
-/// throughout, hits at 14 m/s. Each is reported; a listed point that holds
-/// is reported too (the assertions must hold for every point by the end of
-/// the issue).
-const KNOWN: &[(f64, Target, f64, f64, &str)] = &[(
-    70.0,
-    Target::StoppedCar,
-    0.7,
-    0.0,
-    "path at the friction limit not tracked",
-)];
+/// Points that still fail, with the reason (none: the last one, 70 km/h,
+/// a stopped car seen late at μ 0.7, where the evasion at the friction
+/// limit lagged its path by 0.23 m and side-swiped the car faster than the
+/// AEB-only car hit it, holds since the evasive paths' checks cover the
+/// tracking-error bound, `aes_core::collision::path_check::tracking_error_bound_m`).
+/// A listed point that holds is reported; the assertions must hold for
+/// every point.
+const KNOWN: &[(f64, Target, f64, f64, &str)] = &[];
 
 fn known(p: &Point) -> Option<&'static str> {
     KNOWN
@@ -334,6 +326,21 @@ fn stationary_targets_family() {
         &[0.0],
     );
     check_family("stationary", &points);
+}
+
+/// Stationary targets seen late at the frictions between the main family's
+/// (μ 0.5 and 0.9): where the latest evasion runs near the friction limit
+/// and the car lags its path (the tracking-error bound).
+#[test]
+fn stationary_targets_between_frictions_family() {
+    let points = grid(
+        &[60.0, 70.0, 80.0, 90.0],
+        &[Target::StoppedCar, Target::Object],
+        &[Detection::Late],
+        &[0.5, 0.9],
+        &[0.0],
+    );
+    check_family("stationary, between frictions", &points);
 }
 
 /// Stationary object on a left-hand curve of 300 m radius.

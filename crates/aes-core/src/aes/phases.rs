@@ -26,6 +26,7 @@ use crate::trigger::{
     time_to_collision_s, time_to_evade_with_dead_time_s, trigger_decision, TriggerDecision,
     TtcInput,
 };
+use crate::tuning::Tuning;
 
 /// The actuation a manoeuvre can use with the working actuators: the
 /// configured mode, Combined degraded to the remaining actuator, `None` when
@@ -413,6 +414,36 @@ impl Aes {
             return false;
         }
         self.selected = select_controllable_path(&self.evaluations, paths, tuning.fine_dt_s);
+        // A replan in regulation whose every path fails only by the
+        // tracking-error bound: the alternative is an abort from a car
+        // already swerving, so the paths are taken with the bare safety
+        // margin (docs/paper-notes.md, "Tracking-error bound"). A new
+        // evasion (from Monitoring) keeps the bound: its alternative is
+        // the braking of the AEB-only car.
+        if self.selected.is_none()
+            && self.sm_state.state == AesState::InRegulation
+            && tuning.tracking_lag_s > 0.0
+        {
+            let bare = Tuning {
+                tracking_lag_s: 0.0,
+                ..tuning.clone()
+            };
+            if evaluate_paths(
+                vehicle,
+                &bare,
+                paths,
+                &self.targets_in_road,
+                input.drivable,
+                &mut self.evaluations,
+            )
+            .is_ok()
+            {
+                self.selected =
+                    select_controllable_path(&self.evaluations, paths, tuning.fine_dt_s);
+            } else {
+                self.evaluations.clear();
+            }
+        }
         self.selected.is_some()
     }
 

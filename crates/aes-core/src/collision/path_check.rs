@@ -460,7 +460,9 @@ pub(crate) fn check_sample(
 }
 
 /// The bare (prepared) and the swept, inflated ego boxes at `sample` of
-/// `path` (the swept one grown over ±`half_window_s`), from the bare box
+/// `path` (the swept one grown over ±`half_window_s`, inflated by the
+/// margin on every side and by the lateral allowance on top across the
+/// body, [`evasive_lateral_allowance_m`]), from the bare box
 /// `bare` = [`ego_body_at`]`(sample, vehicle, 0)`: the same bits as
 /// [`ego_body_at`] with the margin and [`swept_ego_box_at`] (the inflated
 /// box's centre does not depend on the margin).
@@ -469,14 +471,15 @@ pub(crate) fn ego_boxes_from(
     sample: &PathSample,
     bare: &Obb,
     vehicle: &Vehicle,
-    margin_m: f64,
+    (margin_m, lateral_allowance_m): (f64, f64),
     half_window_s: f64,
 ) -> (PreparedObb, PreparedObb) {
-    let body = bare.inflated(margin_m);
+    let mut body = bare.inflated(margin_m);
+    body.half_width_m += lateral_allowance_m;
     let front = vehicle.cog_to_front_bumper_m() + margin_m;
     let rear = margin_m - vehicle.cog_to_rear_bumper_m();
     let arm_long = if front > rear { front } else { rear };
-    let arm_lat = 0.5 * vehicle.width_m + margin_m;
+    let arm_lat = 0.5 * vehicle.width_m + margin_m + lateral_allowance_m;
     let t = sample.time_s;
     let bound = path_motion_bound(path, t - half_window_s, t + half_window_s);
     let swept = grown(
@@ -504,6 +507,7 @@ pub fn check_path(
         targets,
         (start_time_s, path.duration_s()),
         0.0,
+        (tuning.safety_margin_m, 0.0),
     )
 }
 
@@ -525,7 +529,9 @@ pub fn check_end_time_s(path: &Path, tuning: &Tuning) -> f64 {
 ///
 /// This is the check of an evasive path: the targets' boxes are widened by
 /// their prediction uncertainty (`tuning.target_heading_uncertainty_rad`,
-/// module docs).
+/// module docs) and the ego's width by [`evasive_lateral_allowance_m`] on
+/// top of the safety margin (its lateral inflation is the larger of the
+/// margin and the path's tracking-error bound).
 #[must_use]
 pub fn check_path_until(
     path: &Path,
@@ -542,7 +548,68 @@ pub fn check_path_until(
         targets,
         (start_time_s, end_time_s),
         tuning.target_heading_uncertainty_rad,
+        (
+            tuning.safety_margin_m,
+            evasive_lateral_allowance_m(path, tuning),
+        ),
     )
+}
+
+/// Speed v_ref at which `tuning.tracking_lag_s` is the lag T, m/s.
+pub const TRACKING_LAG_REFERENCE_SPEED_MPS: f64 = 20.0;
+
+/// Tracking-error bound of an evasive path, m (docs/paper-notes.md,
+/// "Tracking-error bound"):
+///
+/// ```text
+/// e = T² · (v_max / v_ref) · a_y,peak,   a_y,peak = max_k |κ_k − κ_road| · v_max²
+/// ```
+/// with T = `tuning.tracking_lag_s`, v_ref =
+/// [`TRACKING_LAG_REFERENCE_SPEED_MPS`] and v_max = max_k v_k over the
+/// path's breakpoints (the evasive curvature, without the road's; the
+/// product of the two maxima bounds κ·v² on every segment, both being
+/// linear between breakpoints).
+///
+/// The car follows the path's lateral acceleration with an effective lag
+/// (steering servo, yaw and side-slip build-up); behind a ramped lateral
+/// acceleration of height a, a lag T_eff leaves a lateral error the tracking
+/// feedback holds near a·T_eff². The side-slip time constant m·v/(C_f + C_r)
+/// grows with the speed, and so does the identified T_eff² (∝ v). 0 for a
+/// non-finite path (never NaN).
+#[must_use]
+pub fn tracking_error_bound_m(path: &Path, tuning: &Tuning) -> f64 {
+    let road = path.road_curvature_per_m();
+    let mut curvature = 0.0_f64;
+    let mut speed = 0.0_f64;
+    for b in path.breakpoints() {
+        curvature = curvature.max(crate::math::abs(b.curvature_per_m - road));
+        speed = speed.max(crate::math::abs(b.speed_mps));
+    }
+    let lag = tuning.tracking_lag_s;
+    let bound = lag * lag * (speed / TRACKING_LAG_REFERENCE_SPEED_MPS) * curvature * speed * speed;
+    if bound.is_finite() && bound > 0.0 {
+        bound
+    } else {
+        0.0
+    }
+}
+
+/// The lateral allowance of an evasive path's collision checks (its
+/// rejection, ranking and the trigger's choice), m: what the tracking-error
+/// bound ([`tracking_error_bound_m`]) exceeds `tuning.safety_margin_m` by
+/// (≥ 0), added to the ego's half width only: the tracking error is a
+/// lateral error (y_e; the speed is controlled along the path), so the
+/// box's lateral inflation is max(margin, bound) and its longitudinal one
+/// the margin. The no-intervention path of the TTC and the braked path get
+/// none (the car drives them without a lateral manoeuvre).
+#[must_use]
+pub fn evasive_lateral_allowance_m(path: &Path, tuning: &Tuning) -> f64 {
+    let extra = tracking_error_bound_m(path, tuning) - tuning.safety_margin_m;
+    if extra > 0.0 {
+        extra
+    } else {
+        0.0
+    }
 }
 
 /// [`check_path_until`] over (start, end) with the targets widened for a
@@ -554,6 +621,7 @@ fn check_path_span(
     targets: &TargetSet,
     (start_time_s, end_time_s): (f64, f64),
     heading_uncertainty_rad: f64,
+    margins_m: (f64, f64),
 ) -> PathCollision {
     let end = if end_time_s.is_finite() && end_time_s > 0.0 {
         end_time_s
@@ -563,7 +631,6 @@ fn check_path_span(
     let start = clamp(start_time_s, 0.0, end);
     let grid = TimeGrid::new(start, end, tuning.coarse_dt_s);
     let h = grid.half_window_s();
-    let margin = tuning.safety_margin_m;
     let mut result = PathCollision {
         first_collision_time_s: None,
         first_collision_earliest_s: None,
@@ -578,7 +645,7 @@ fn check_path_span(
     for t in grid.times() {
         let sample = path.sample_at(t);
         let bare = ego_body_at(&sample, vehicle, 0.0);
-        let (bare, ego) = ego_boxes_from(path, &sample, &bare, vehicle, margin, h);
+        let (bare, ego) = ego_boxes_from(path, &sample, &bare, vehicle, margins_m, h);
         let tau = t - start;
         instants.clear();
         for tracked in targets.iter() {
@@ -680,7 +747,7 @@ pub fn check_path_monitored(
     for t in grid.times().filter(|t| *t >= now) {
         let sample = path.sample_at(t);
         let bare = ego_body_at(&sample, vehicle, 0.0);
-        let (bare, ego) = ego_boxes_from(path, &sample, &bare, vehicle, margin, h);
+        let (bare, ego) = ego_boxes_from(path, &sample, &bare, vehicle, (margin, 0.0), h);
         let tau = t - now;
         instants.clear();
         for tracked in targets.iter() {
