@@ -15,115 +15,28 @@
 //! trigger) and a regulating cycle whose active path is invalidated, so it
 //! monitors, computes the TTC *and* replans (the most work one cycle can
 //! do). The bound of every loop is listed in docs/safety.md.
-use aes_core::aes::{Aes, AesConfig, EgoState, StepInput};
-use aes_core::drivable::DrivableSpace;
+use aes_bench::worst_case::{drivable, ego, input, targets, tuning, SPEED_MPS};
+use aes_core::aes::{Aes, AesConfig};
 use aes_core::limits::{
-    MAX_COARSE_SAMPLES, MAX_FREE_INTERVALS_PER_STRIP, MAX_PATHS_PER_SIDE, MAX_PREDICTED_POINTS,
-    MAX_STRIPS, MAX_TARGETS,
+    MAX_COARSE_SAMPLES, MAX_FREE_INTERVALS_PER_STRIP, MAX_PATHS_PER_SIDE, MAX_STRIPS, MAX_TARGETS,
 };
 use aes_core::state_machine::AesState;
-use aes_core::target::{Target, TargetKind, TargetSet, Trajectory, TrajectoryPoint};
-use aes_core::{Tuning, Vehicle};
+use aes_core::target::Target;
+use aes_core::Vehicle;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-
-const SPEED_MPS: f64 = 40.0;
-const MU: f64 = 0.3;
-const HALF_WIDTH_M: f64 = 8.0;
-
-fn tuning() -> Tuning {
-    Tuning {
-        paths_per_side: MAX_PATHS_PER_SIDE,
-        ..Tuning::standard()
-    }
-}
-
-/// A drivable space of MAX_STRIPS strips, each cut into
-/// MAX_FREE_INTERVALS_PER_STRIP intervals by blocks beyond the paths.
-fn drivable() -> DrivableSpace {
-    #[allow(clippy::cast_precision_loss, clippy::as_conversions)]
-    let strip = 2.0 * HALF_WIDTH_M / MAX_STRIPS as f64;
-    let mut space =
-        DrivableSpace::new(HALF_WIDTH_M, -HALF_WIDTH_M, strip, 400.0, 0.0).expect("drivable space");
-    assert_eq!(space.strips().len(), MAX_STRIPS);
-    for k in 1..MAX_FREE_INTERVALS_PER_STRIP {
-        #[allow(clippy::cast_precision_loss, clippy::as_conversions)]
-        let s = 330.0 + 20.0 * k as f64;
-        space
-            .block(s, s + 5.0, -HALF_WIDTH_M, HALF_WIDTH_M)
-            .expect("block");
-    }
-    assert!(space
-        .strips()
-        .iter()
-        .all(|s| s.free().len() == MAX_FREE_INTERVALS_PER_STRIP));
-    space
-}
-
-/// MAX_TARGETS pedestrians in range (10–93 m ahead), in two rows just
-/// outside the drivable band (|y| = 8.6–9.5 m): every path is checked
-/// against every target at every sample (no early exit on a hit) and the
-/// widest paths pass close enough for the deeper stages; half of them with
-/// MAX_PREDICTED_POINTS-point trajectories.
-fn targets() -> TargetSet {
-    let mut set = TargetSet::new();
-    for i in 0..MAX_TARGETS {
-        #[allow(clippy::cast_precision_loss, clippy::as_conversions)]
-        let k = i as f64;
-        let side = if i % 2 == 0 { 1.0 } else { -1.0 };
-        let t = Target {
-            x_m: 10.0 + 5.5 * k,
-            y_m: side * (8.6 + 0.3 * (k % 4.0)),
-            heading_rad: 0.0,
-            speed_mps: 0.5,
-            length_m: 0.5,
-            width_m: 0.5,
-            yaw_rate_radps: 0.0,
-            accel_mps2: 0.0,
-            kind: TargetKind::Pedestrian,
-        };
-        if i % 2 == 0 {
-            let points: Vec<TrajectoryPoint> = (0..MAX_PREDICTED_POINTS)
-                .map(|j| {
-                    #[allow(clippy::cast_precision_loss, clippy::as_conversions)]
-                    let tau = 0.15 * j as f64;
-                    TrajectoryPoint {
-                        time_s: tau,
-                        x_m: t.x_m + 0.5 * tau,
-                        y_m: t.y_m,
-                        heading_rad: 0.0,
-                    }
-                })
-                .collect();
-            let trajectory = Trajectory::new(&points).expect("trajectory");
-            set.push_with_trajectory(t, trajectory).expect("push");
-        } else {
-            set.push(t).expect("push");
-        }
-    }
-    assert_eq!(set.len(), MAX_TARGETS);
-    set
-}
-
-fn input<'a>(
-    time_s: f64,
-    ego: EgoState,
-    targets: &'a TargetSet,
-    drivable: &'a DrivableSpace,
-) -> StepInput<'a> {
-    let mut input = StepInput::nominal(time_s, ego, targets, drivable);
-    input.mu = MU;
-    input
-}
 
 fn bench_worst_case(c: &mut Criterion) {
     let tuning = tuning();
     let config = AesConfig::standard(Vehicle::passenger_car(), tuning.clone());
-    let space = drivable();
-    let set = targets();
-    let ego = EgoState {
-        speed_mps: SPEED_MPS,
-        ..EgoState::default()
-    };
+    let space = drivable().expect("drivable space");
+    assert_eq!(space.strips().len(), MAX_STRIPS);
+    assert!(space
+        .strips()
+        .iter()
+        .all(|s| s.free().len() == MAX_FREE_INTERVALS_PER_STRIP));
+    let set = targets().expect("targets");
+    assert_eq!(set.len(), MAX_TARGETS);
+    let ego = ego();
 
     // Planning cycle: warm up into Monitoring, then time one more cycle.
     let mut aes = Aes::new(config.clone()).expect("aes");
@@ -179,7 +92,7 @@ fn bench_worst_case(c: &mut Criterion) {
     // Regulating cycle with a replan: start a manoeuvre against a
     // pedestrian in the lane, then put an obstacle on the active path.
     let mut aes = Aes::new(config).expect("aes");
-    let mut threat = targets();
+    let mut threat = set.clone();
     threat.clear();
     for tracked in set.iter().take(MAX_TARGETS - 1) {
         match tracked.prediction() {

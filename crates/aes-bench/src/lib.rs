@@ -296,3 +296,144 @@ pub fn random_plan_inputs(n: usize) -> Vec<PlanInput> {
         })
         .collect()
 }
+
+/// A standby cycle's scene: the ego at 20 m/s on the benches' free road
+/// (drivable −1.75…+5.25 m), with no threat in range: two cars parked on
+/// the right verge (y = −5 m), four pedestrians on the sidewalks 8–9 m to
+/// either side standing or walking along the road (1.4 m/s), and a car
+/// standing on the road 150 m ahead, beyond `max_target_range_m` (100 m).
+/// The state is Monitoring (targets in range), nothing can reach the ego's
+/// corridor within the TTC horizon.
+///
+/// # Errors
+/// None for these fixed targets (capacity errors only).
+pub fn standby_scene() -> Result<Scene, AesError> {
+    let mut targets = TargetSet::new();
+    for x_m in [25.0, 60.0] {
+        targets.push(Target::stationary(x_m, -5.0, 0.0, 4.5, 1.8))?;
+    }
+    for (x_m, y_m, heading_rad, speed) in [
+        (15.0, 8.5, 0.0, Some(1.4)),
+        (40.0, 9.0, core::f64::consts::PI, Some(1.4)),
+        (55.0, -8.0, 0.0, None),
+        (80.0, -9.0, core::f64::consts::PI, Some(1.4)),
+    ] {
+        targets.push(small_target(x_m, y_m, heading_rad, speed))?;
+    }
+    targets.push(Target::stationary(150.0, 0.0, 0.0, 4.5, 1.8))?;
+    on_the_road(targets)
+}
+
+/// The worst case of `benches/worst_case.rs` and `benches/instructions.rs`:
+/// every capacity at its bound (see that bench's module docs).
+pub mod worst_case {
+    use aes_core::aes::{EgoState, StepInput};
+    use aes_core::drivable::DrivableSpace;
+    use aes_core::limits::{
+        MAX_FREE_INTERVALS_PER_STRIP, MAX_PATHS_PER_SIDE, MAX_PREDICTED_POINTS, MAX_STRIPS,
+        MAX_TARGETS,
+    };
+    use aes_core::target::{Target, TargetKind, TargetSet, Trajectory, TrajectoryPoint};
+    use aes_core::{AesError, Tuning};
+
+    /// Ego speed, m/s.
+    pub const SPEED_MPS: f64 = 40.0;
+    /// Friction coefficient.
+    pub const MU: f64 = 0.3;
+    /// Half the drivable width, m.
+    pub const HALF_WIDTH_M: f64 = 8.0;
+
+    /// The standard tuning with `MAX_PATHS_PER_SIDE` paths per side.
+    #[must_use]
+    pub fn tuning() -> Tuning {
+        Tuning {
+            paths_per_side: MAX_PATHS_PER_SIDE,
+            ..Tuning::standard()
+        }
+    }
+
+    /// The ego at [`SPEED_MPS`].
+    #[must_use]
+    pub fn ego() -> EgoState {
+        EgoState {
+            speed_mps: SPEED_MPS,
+            ..EgoState::default()
+        }
+    }
+
+    /// A drivable space of `MAX_STRIPS` strips, each cut into
+    /// `MAX_FREE_INTERVALS_PER_STRIP` intervals by blocks beyond the paths.
+    ///
+    /// # Errors
+    /// None for these fixed values.
+    pub fn drivable() -> Result<DrivableSpace, AesError> {
+        #[allow(clippy::cast_precision_loss, clippy::as_conversions)]
+        let strip = 2.0 * HALF_WIDTH_M / MAX_STRIPS as f64;
+        let mut space = DrivableSpace::new(HALF_WIDTH_M, -HALF_WIDTH_M, strip, 400.0, 0.0)?;
+        for k in 1..MAX_FREE_INTERVALS_PER_STRIP {
+            #[allow(clippy::cast_precision_loss, clippy::as_conversions)]
+            let s = 330.0 + 20.0 * k as f64;
+            space.block(s, s + 5.0, -HALF_WIDTH_M, HALF_WIDTH_M)?;
+        }
+        Ok(space)
+    }
+
+    /// `MAX_TARGETS` pedestrians in range (10–93 m ahead), in two rows just
+    /// outside the drivable band (|y| = 8.6–9.5 m): every path is checked
+    /// against every target at every sample (no early exit on a hit) and
+    /// the widest paths pass close enough for the deeper stages; half of
+    /// them with `MAX_PREDICTED_POINTS`-point trajectories.
+    ///
+    /// # Errors
+    /// None for these fixed values.
+    pub fn targets() -> Result<TargetSet, AesError> {
+        let mut set = TargetSet::new();
+        for i in 0..MAX_TARGETS {
+            #[allow(clippy::cast_precision_loss, clippy::as_conversions)]
+            let k = i as f64;
+            let side = if i % 2 == 0 { 1.0 } else { -1.0 };
+            let t = Target {
+                x_m: 10.0 + 5.5 * k,
+                y_m: side * (8.6 + 0.3 * (k % 4.0)),
+                heading_rad: 0.0,
+                speed_mps: 0.5,
+                length_m: 0.5,
+                width_m: 0.5,
+                yaw_rate_radps: 0.0,
+                accel_mps2: 0.0,
+                kind: TargetKind::Pedestrian,
+            };
+            if i % 2 == 0 {
+                let points: Vec<TrajectoryPoint> = (0..MAX_PREDICTED_POINTS)
+                    .map(|j| {
+                        #[allow(clippy::cast_precision_loss, clippy::as_conversions)]
+                        let tau = 0.15 * j as f64;
+                        TrajectoryPoint {
+                            time_s: tau,
+                            x_m: t.x_m + 0.5 * tau,
+                            y_m: t.y_m,
+                            heading_rad: 0.0,
+                        }
+                    })
+                    .collect();
+                set.push_with_trajectory(t, Trajectory::new(&points)?)?;
+            } else {
+                set.push(t)?;
+            }
+        }
+        Ok(set)
+    }
+
+    /// The nominal input at [`MU`].
+    #[must_use]
+    pub fn input<'a>(
+        time_s: f64,
+        ego: EgoState,
+        targets: &'a TargetSet,
+        drivable: &'a DrivableSpace,
+    ) -> StepInput<'a> {
+        let mut input = StepInput::nominal(time_s, ego, targets, drivable);
+        input.mu = MU;
+        input
+    }
+}
