@@ -58,7 +58,7 @@ const BUDGETS: [Budget; 5] = [
     // samples, 8 targets (`aes_bench::scene(7, 8)`, the `workload` "step").
     Budget {
         name: "step",
-        measured: 3_127_085,
+        measured: 3_069_708,
         budget: 250_000,
     },
     // A cycle 0.5 s into a manoeuvre (`aes_bench::regulating_aes`).
@@ -70,20 +70,20 @@ const BUDGETS: [Budget; 5] = [
     // Every capacity at its bound (`benches/worst_case.rs`'s planning cycle).
     Budget {
         name: "worst_case",
-        measured: 41_854_182,
+        measured: 41_796_805,
         budget: 1_500_000,
     },
     // Monitoring with targets in range but no threat
     // (`aes_bench::standby_scene`: parked cars and sidewalk pedestrians).
     Budget {
         name: "standby",
-        measured: 3_964_843,
+        measured: 3_907_466,
         budget: 20_000,
     },
     // Standby: no target at all, free road.
     Budget {
         name: "standby_empty",
-        measured: 58_432,
+        measured: 1_054,
         budget: 20_000,
     },
 ];

@@ -313,7 +313,7 @@ impl Aes {
         self.targets_in_road.clear();
         self.targets_in_path.clear();
         self.manoeuvre = None;
-        self.fine_path = FinePath::default();
+        self.fine_path.clear();
         self.replans = 0;
         self.time = TimeState::default();
         self.braking_latch = BrakingLatch::default();

@@ -85,10 +85,19 @@ impl FinePath {
         self.samples.len()
     }
 
-    /// Whether there are no samples (only for a default-constructed value).
+    /// Whether there are no samples (only for a default-constructed or
+    /// cleared value).
     #[must_use]
     pub fn is_empty(&self) -> bool {
         self.samples.is_empty()
+    }
+
+    /// Back to the default value (no samples, step 0) without writing the
+    /// whole 57 KB of storage: the step drops the fine path every cycle
+    /// outside regulation.
+    pub(crate) fn clear(&mut self) {
+        self.samples.clear();
+        self.dt_s = 0.0;
     }
 }
 

@@ -18,7 +18,7 @@ use crate::math::abs;
 use crate::planner::{plan_paths, PlanInput};
 use crate::ranking::evaluate_paths;
 use crate::selection::{
-    monitor_active, resample_fine_into, select_controllable_path, FinePath, PathValidity,
+    monitor_active, resample_fine_into, select_controllable_path, PathValidity,
 };
 use crate::state_machine::{AesState, Check, Events, Transition, TransitionReason};
 use crate::step_io::InputIssue;
@@ -152,7 +152,7 @@ impl Aes {
         let transition = self.state_machine.step(&mut self.sm_state, events);
         if transition.stop_manoeuvre || transition.state != AesState::InRegulation {
             self.manoeuvre = None;
-            self.fine_path = FinePath::default();
+            self.fine_path.clear();
         }
         let (mut started, mut replanned) = (false, false);
         if transition.start_manoeuvre {
