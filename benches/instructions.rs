@@ -58,32 +58,33 @@ const BUDGETS: [Budget; 5] = [
     // samples, 8 targets (`aes_bench::scene(7, 8)`, the `workload` "step").
     Budget {
         name: "step",
-        measured: 3_069_708,
+        measured: 3_073_243,
         budget: 250_000,
     },
     // A cycle 0.5 s into a manoeuvre (`aes_bench::regulating_aes`).
     Budget {
         name: "regulation",
-        measured: 565_891,
+        measured: 565_945,
         budget: 60_000,
     },
     // Every capacity at its bound (`benches/worst_case.rs`'s planning cycle).
     Budget {
         name: "worst_case",
-        measured: 41_796_805,
+        measured: 41_808_155,
         budget: 1_500_000,
     },
     // Monitoring with targets in range but no threat
-    // (`aes_bench::standby_scene`: parked cars and sidewalk pedestrians).
+    // (`aes_bench::standby_scene`: parked cars and sidewalk pedestrians),
+    // a cycle the threat gate clears (3 907 466 before the gate).
     Budget {
         name: "standby",
-        measured: 3_907_466,
+        measured: 7_863,
         budget: 20_000,
     },
     // Standby: no target at all, free road.
     Budget {
         name: "standby_empty",
-        measured: 1_054,
+        measured: 1_081,
         budget: 20_000,
     },
 ];
@@ -223,17 +224,16 @@ fn fixture(name: &str) -> Box<Cycle> {
     };
     let out = cycle.aes.clone().step(&cycle.input());
     // The planning workloads plan the whole set from Monitoring or Warning.
-    let (states, planned): (&[AesState], Option<usize>) = match name {
-        "step" => (&[AesState::Monitoring, AesState::Warning], Some(20)),
-        "regulation" => (&[AesState::InRegulation], Some(0)),
-        "worst_case" => (&[AesState::Monitoring, AesState::Warning], Some(32)),
-        "standby" => (&[AesState::Monitoring], None),
-        _ => (&[AesState::Standby], Some(0)),
+    let (states, planned): (&[AesState], usize) = match name {
+        "step" => (&[AesState::Monitoring, AesState::Warning], 20),
+        "regulation" => (&[AesState::InRegulation], 0),
+        "worst_case" => (&[AesState::Monitoring, AesState::Warning], 32),
+        // Cleared by the threat gate (aes_core::threat): nothing planned.
+        "standby" => (&[AesState::Monitoring], 0),
+        _ => (&[AesState::Standby], 0),
     };
     assert!(states.contains(&out.state), "{name}: {out:?}");
-    if let Some(n) = planned {
-        assert_eq!(out.paths_planned, n, "{name}: {out:?}");
-    }
+    assert_eq!(out.paths_planned, planned, "{name}: {out:?}");
     Box::new(cycle)
 }
 

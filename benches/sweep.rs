@@ -13,13 +13,18 @@
 //! log t = c + a·log(paths) + b·log(mean samples) + g·log(targets) by least
 //! squares over the criterion medians and prints the exponents a, b, g.
 //!
+//! The step runs without threat gating (`AesConfig::threat_gating` false):
+//! no sidewalk target threatens the ego, so the gate would skip the
+//! planning whose growth is measured here.
+//!
 //! Shortened criterion settings (10 samples, 1 s) keep the 96 points at a
 //! few minutes; set `AES_SWEEP_QUICK=1` to run only the corners.
 use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::Duration;
 
-use aes_bench::{plan_input, sidewalk_scene, sweep_tuning, warmed_up_aes};
+use aes_bench::{plan_input, sidewalk_scene, sweep_tuning, warmed_up_aes_with};
+use aes_core::aes::AesConfig;
 use aes_core::aes::StepInput;
 use aes_core::planner::{plan_paths, PathSet};
 use aes_core::ranking::{evaluate_paths, PathEvaluation};
@@ -69,7 +74,14 @@ fn bench_sweep(c: &mut Criterion) {
                 );
                 first = false;
 
-                let mut aes = warmed_up_aes(&s, tuning.clone()).expect("aes");
+                // Exhaustive: nothing on the sidewalks threatens the ego, so
+                // the threat gate (aes_core::threat) would skip the planning
+                // this sweep measures.
+                let config = AesConfig {
+                    threat_gating: false,
+                    ..AesConfig::standard(vehicle, tuning.clone())
+                };
+                let mut aes = warmed_up_aes_with(&s, config).expect("aes");
                 // The clock must advance (a repeated time is a stale cycle).
                 let mut input = StepInput::nominal(0.03, s.ego, &s.targets, &s.drivable);
                 let out = aes.step(&input);

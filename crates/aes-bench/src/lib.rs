@@ -94,7 +94,17 @@ pub fn sidewalk_scene(seed: u64, n_targets: usize) -> Result<Scene, AesError> {
 /// # Errors
 /// Configuration errors of the presets (none).
 pub fn warmed_up_aes(scene: &Scene, tuning: Tuning) -> Result<Aes, AesError> {
-    let mut aes = Aes::new(AesConfig::standard(Vehicle::passenger_car(), tuning))?;
+    warmed_up_aes_with(scene, AesConfig::standard(Vehicle::passenger_car(), tuning))
+}
+
+/// [`warmed_up_aes`] with a whole configuration (e.g. the exhaustive
+/// reference, `threat_gating: false`, which plans every cycle of a scene
+/// without a threat).
+///
+/// # Errors
+/// Configuration errors.
+pub fn warmed_up_aes_with(scene: &Scene, config: AesConfig) -> Result<Aes, AesError> {
+    let mut aes = Aes::new(config)?;
     for k in 0..3_u32 {
         let t = f64::from(k) * 0.01;
         let _ = aes.step(&StepInput::nominal(

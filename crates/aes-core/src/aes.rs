@@ -9,7 +9,12 @@
 //!    rest from the vehicle frame into the road-aligned frame at now
 //!    (`targets_in_road`, by `road_from_vehicle`).
 //! 2. **Plan** (§IV-A…E, `aes/phases.rs`) whenever the state plans paths
-//!    (Monitoring, Warning) and targets are in range: capability
+//!    (Monitoring, Warning), targets are in range and the threat gate
+//!    ([`crate::threat`]) cannot prove that none of them can touch the
+//!    no-intervention prediction within the TTC horizon (when it can, the
+//!    trigger is an evaluated "no threat", TTC = TTE = +∞, no path is
+//!    searched and the braking facts are "no threat": the decisions of the
+//!    exhaustive cycle, at a fraction of its work): capability
 //!    estimation, path generation, rejection, ranking and selection from
 //!    the current state, then the trigger (TTC of the no-intervention path
 //!    against the TTE of the selected path). Returns the path search's
@@ -270,7 +275,8 @@ impl Aes {
     }
 
     /// The path set planned in the last cycle that planned (road-aligned
-    /// frame of that cycle).
+    /// frame of that cycle); empty after a cycle in which the threat gate
+    /// ([`crate::threat`]) skipped the planning.
     #[must_use]
     pub fn path_set(&self) -> &PathSet {
         &self.path_set
@@ -319,6 +325,23 @@ impl Aes {
         self.braking_latch = BrakingLatch::default();
     }
 
+    /// The threat gate of this cycle ([`crate::threat::no_threat`]) on
+    /// `targets_in_road`, from the ego's current state.
+    fn no_threat_now(&self, input: &StepInput) -> bool {
+        crate::threat::no_threat(
+            &self.config.vehicle,
+            &self.config.tuning,
+            &crate::threat::GateEgo {
+                speed_mps: input.ego.speed_mps,
+                yaw_rate_radps: input.ego.yaw_rate_radps,
+                heading_rad: input.heading_to_road_rad,
+                left_limit_m: input.drivable.left_limit_m(),
+                right_limit_m: input.drivable.right_limit_m(),
+            },
+            &self.targets_in_road,
+        )
+    }
+
     /// One cycle of the whole pipeline (module docs). Never panics, never
     /// allocates; every output is finite (TTC/TTE may be +∞).
     pub fn step(&mut self, input: &StepInput) -> StepOutput {
@@ -341,6 +364,12 @@ impl Aes {
             plan_mode: mode.unwrap_or(self.config.mode),
         };
         let regulating = self.sm_state.state == AesState::InRegulation && self.manoeuvre.is_some();
+        // Threat gating (crate::threat): outside regulation, a proof that
+        // no target can touch the no-intervention prediction within the
+        // TTC horizon means TTC = +∞ (also at the floor speed); the plan
+        // phase and the TTC are skipped with the same decisions.
+        let no_threat =
+            self.config.threat_gating && health.usable && !regulating && self.no_threat_now(input);
         let mut planned = false;
         // 2. Plan.
         let plan = if !regulating
@@ -348,8 +377,23 @@ impl Aes {
             && self.sm_state.state.plans_paths()
             && cond.targets_in_range > 0
         {
-            planned = true;
-            self.plan_phase(input, &health)
+            if no_threat {
+                // The trigger was evaluated: TTC = +∞ gives "no threat"
+                // whatever the TTE; no path was searched, so this cycle's
+                // set is empty (as its `paths_planned`).
+                self.selected = None;
+                self.path_set.clear();
+                self.evaluations.clear();
+                Planned {
+                    feasible_path: Check::NotChecked,
+                    trigger: Some(TriggerDecision::None),
+                    ttc_s: f64::INFINITY,
+                    tte_s: f64::INFINITY,
+                }
+            } else {
+                planned = true;
+                self.plan_phase(input, &health)
+            }
         } else {
             Planned {
                 feasible_path: Check::NotChecked,
@@ -366,6 +410,9 @@ impl Aes {
         // the state machine sees is held at Warning while braking alone
         // still avoids.
         let facts = health.usable.then(|| {
+            if no_threat {
+                return self.no_threat_facts(input, &health);
+            }
             let ttc_s = if plan.trigger.is_some() {
                 plan.ttc_s
             } else if regulating {

@@ -9,6 +9,7 @@
 //! | `state_machine` | [`StateMachineTiming`] | abort hold, perception-loss tolerance |
 //! | `plausibility` | [`PlausibilityLimits`] | when a target is a perception fault |
 //! | `time_gap` | [`TimeGapPolicy`] | when a cycle time is a jump |
+//! | `threat_gating` | bool | skip planning in cycles without a threat ([`crate::threat`]) |
 //!
 //! Every section derives serde with its field names (`deny_unknown_fields`),
 //! so a TOML or JSON file can set any of them. `vehicle` and `tuning` are
@@ -50,6 +51,19 @@ pub struct AesConfig {
     /// Largest regular time step between cycles.
     #[serde(default)]
     pub time_gap: TimeGapPolicy,
+    /// Threat gating ([`crate::threat`]): outside regulation, a cycle in
+    /// which no target can touch the ego's no-intervention prediction (nor
+    /// enter its corridor) within the TTC horizon skips planning, path
+    /// evaluation and the TTC, with the same decisions. `true` (the
+    /// default) for the real-time function; `false` plans every such cycle
+    /// (the exhaustive reference of the tests and of the benches that time
+    /// the planning).
+    #[serde(default = "default_threat_gating")]
+    pub threat_gating: bool,
+}
+
+const fn default_threat_gating() -> bool {
+    true
 }
 
 const fn default_mode() -> ControlMode {
@@ -74,6 +88,7 @@ impl AesConfig {
             state_machine: StateMachineTiming::standard(),
             plausibility: PlausibilityLimits::standard(),
             time_gap: TimeGapPolicy::standard(),
+            threat_gating: default_threat_gating(),
         }
     }
 

@@ -15,6 +15,7 @@
 //! | §IV-C Ranking (cost)                | [`ranking`]       |
 //! | §IV-D Path selection                | [`selection`]     |
 //! | §IV-E Evasive trigger (TTC vs TTE)  | [`trigger`]       |
+//! | threat gating (no planning without a threat) | [`threat`] |
 //! | §IV-F State control                 | [`state_machine`] |
 //! | §IV-G Motion control                | [`control`]       |
 //! | input conditioning (frames, plausibility, time) | [`conditioning`], [`geometry`] |
@@ -52,6 +53,7 @@ pub mod state_machine;
 pub mod step_io;
 pub mod target;
 pub mod target_tracker;
+pub mod threat;
 pub mod trigger;
 pub mod tuning;
 pub mod vehicle;

@@ -443,6 +443,11 @@ impl TrackedTarget {
         &self.prediction
     }
 
+    /// (sin, cos) of the measured heading (computed once at push).
+    pub(crate) fn heading_sin_cos(&self) -> (f64, f64) {
+        self.heading_sin_cos
+    }
+
     /// The box at prediction time `time_s`.
     #[must_use]
     pub fn pose_at(&self, time_s: f64) -> Obb {

@@ -109,6 +109,22 @@ impl Aes {
         }
     }
 
+    /// The braking facts of a cycle the threat gate cleared
+    /// ([`crate::threat`]): both TTCs are +∞, so [`Aes::braking_facts`]
+    /// would give no threat and the clear assessment; the same, without
+    /// the TTCs.
+    pub(super) fn no_threat_facts(&self, input: &StepInput, health: &Health) -> BrakingFacts {
+        BrakingFacts {
+            threat: false,
+            threat_at_floor_speed: false,
+            assessment: BrakingAssessment::clear(braking_capability_mps2(
+                &self.config.vehicle,
+                input.mu,
+                health.brake_ok,
+            )),
+        }
+    }
+
     /// Wheel limits μ·F_z at the measured accelerations (the limits the
     /// controller and the step's invariants use; the front wheels gain
     /// their share of the deceleration's load transfer as the measured a_x
