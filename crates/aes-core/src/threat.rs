@@ -29,7 +29,7 @@
 //! # Why a gated cycle decides as the exhaustive one
 //! With TTC = +∞ (and the floor-speed TTC +∞), the exhaustive step computes
 //! the trigger [`crate::trigger::trigger_decision`]`(+∞, TTE)` =
-//! [`TriggerDecision::None`] whatever path it selected, the braking facts
+//! [`crate::trigger::TriggerDecision::None`] whatever path it selected, the braking facts
 //! "no threat" with the clear assessment (no braked-path check runs), and
 //! the policy's gate leaves `None` unchanged. The gated step hands the
 //! state machine the same trigger, `Some(TriggerDecision::None)` — an
@@ -40,7 +40,9 @@
 //! threat. State, reason, trigger, intervention and every actuator command
 //! are the same; what differs is only what the skipped planning would have
 //! reported: `paths_planned` 0, no `selected_index`, TTE +∞ (as in a cycle
-//! without targets). `crate::aes` tests this on 10 000 seeded scenes.
+//! without targets), and an empty [`crate::aes::Aes::path_set`].
+//! `crates/aes-core/tests/threat_gating.rs` tests both claims on seeded
+//! scenes (40 000 for the TTC, 10 000 four-cycle scenes for the step).
 //!
 //! # Bounds used
 //! - Ego: arc length S = max(v, v_min)·H. The arc's box is exact (its end
