@@ -10,7 +10,7 @@ use crate::control::allocation::allocate_deceleration_and_yaw_moment;
 use crate::control::wheel_force_limits_n;
 use crate::path::Path;
 use crate::policy::{decide_longitudinal, Intervention, LongitudinalInput};
-use crate::state_machine::AesState;
+use crate::state_machine::{AesState, TransitionReason};
 use crate::trigger::{time_to_collision_s, TtcInput};
 
 /// The braking facts of one cycle with a fresh world.
@@ -188,7 +188,19 @@ impl Aes {
         ctx: &BrakeContext,
         out: &mut StepOutput,
     ) {
-        let evading = self.sm_state.state == AesState::InRegulation && self.manoeuvre.is_some();
+        let regulating = self.sm_state.state == AesState::InRegulation && self.manoeuvre.is_some();
+        // The stabilisation phase ends the evasion: no path owns the
+        // longitudinal command any more, so the braking branch decides as
+        // outside an evasion; after a path that became infeasible (not
+        // complete) as after an abort: any threat brakes at once
+        // (docs/paper-notes.md, "Braking while stabilising").
+        let stabilising = regulating && out.reason == TransitionReason::Stabilising;
+        let path_broken = stabilising
+            && self
+                .manoeuvre
+                .as_ref()
+                .is_some_and(|m| input.time_s - m.start_time_s < m.path.duration_s());
+        let evading = regulating && !stabilising;
         let assessment = ctx
             .facts
             .map_or(BrakingAssessment::clear(0.0), |f| f.assessment);
@@ -204,7 +216,7 @@ impl Aes {
                 assessment,
                 feasible_path: ctx.feasible_path,
                 evading,
-                evasion_aborted: ctx.evasion_aborted,
+                evasion_aborted: ctx.evasion_aborted || path_broken,
                 driver_brake_override: input.driver_brake_override,
                 speed_mps: input.ego.speed_mps,
                 dt_s: self.config.cycle_dt_s,
@@ -212,6 +224,25 @@ impl Aes {
             },
         );
         if evading {
+            return;
+        }
+        if stabilising {
+            // The stabilisation's course keeping (its yaw moment) stays;
+            // its deceleration rises to the braking branch's where that
+            // asks more.
+            if decision.braking && decision.deceleration_mps2 > out.deceleration_request_mps2 {
+                let alloc = allocate_deceleration_and_yaw_moment(
+                    &self.config.vehicle,
+                    &self.config.tuning,
+                    decision.deceleration_mps2,
+                    out.yaw_moment_nm,
+                    self.brake_limits(input, health),
+                );
+                out.brake_forces_n = alloc.forces_n;
+                out.yaw_moment_nm = alloc.achieved_yaw_moment_nm;
+                out.deceleration_request_mps2 = decision.deceleration_mps2;
+                out.intervention = Intervention::EvadingWithBraking;
+            }
             return;
         }
         if decision.braking {

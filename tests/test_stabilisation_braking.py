@@ -1,0 +1,72 @@
+"""Braking while stabilising (docs/paper-notes.md, "Braking while stabilising").
+
+When the active path becomes infeasible and no replan is found, the AES
+stabilises the car along the road; if a collision is still predicted it
+must brake as hard as the braking branch outside an evasion would (the
+AEB-only car's braking), not at the gentler stabilisation deceleration.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import aes
+
+G = 9.80665
+
+
+def _oncoming_beyond_range(mu: float) -> aes.Scenario:
+    # 90 km/h, a stopped car seen late in the ego lane; the lane to the left
+    # carries an oncoming car still beyond the 100 m sensor range when the
+    # AES evades into it: the path becomes infeasible once it is seen.
+    v = 25.0
+    gap = max(0.6 * v * v / (2 * 0.9 * mu * G), 12.0)
+    s_target = 2.0 + gap + v
+    return aes.Scenario.from_toml_str(
+        f"""name = "oncoming-beyond-range"
+duration_s = {s_target / v + 2.0}
+control_mode = "combined"
+[road]
+left_edge_m = 5.25
+right_edge_m = -1.75
+lane_width_m = 3.5
+friction_coefficient = {mu}
+[ego]
+speed_mps = {v}
+s_m = 0.0
+vehicle = "passenger_car"
+[sensor]
+range_m = 100.0
+field_of_view_rad = 2.5
+[[targets]]
+label = "car"
+kind = "vehicle"
+s_m = {s_target}
+d_m = 0.0
+hidden_until = {{ ego_gap_m = {gap} }}
+[[targets]]
+label = "oncoming"
+kind = "vehicle"
+s_m = 200.0
+d_m = 3.5
+heading_rad = {math.pi}
+speed_mps = 25.0
+"""
+    )
+
+
+def test_a_broken_evasion_brakes_at_full_capability_while_a_collision_is_predicted() -> None:
+    mu = 0.5
+    result = aes.simulate(_oncoming_beyond_range(mu))
+    s = result.series
+    stabilising = s["status.aes.stabilising"] > 0.5
+    threat = np.isfinite(s["status.aes.ttc_s"])
+    both = stabilising & threat
+    # Not vacuous: the evasion broke off and a collision was predicted.
+    assert result.metrics()["evasion_side"] == "left"
+    assert both.sum() >= 5
+    # The braking branch's request (the capability μ·g here), not the
+    # stabilisation's 0.8 of the friction circle.
+    assert np.all(s["status.aes.decel_request_mps2"][both] >= 0.99 * mu * G)
