@@ -13,43 +13,7 @@ import math
 import pytest
 
 import aes
-
-G = 9.80665
-
-
-def _late(speed_kmh: float, mu: float, kind: str, extra: str = "", sensor: str = "") -> aes.Scenario:
-    v = speed_kmh / 3.6
-    gap = max(0.6 * v * v / (2 * 0.9 * mu * G), 12.0)
-    s_target = 2.0 + gap + v
-    arrive_s = (s_target - 2.0) / v
-    if kind == "pedestrian":
-        target = f'kind = "pedestrian"\nd_m = {-1.5 * arrive_s}\nheading_rad = {math.pi / 2}\nspeed_mps = 1.5\n'
-    else:
-        target = 'kind = "vehicle"\nd_m = 0.0\n'
-    return aes.Scenario.from_toml_str(
-        f"""name = "envelope"
-duration_s = {min(max(arrive_s + 2.0, 1.5 + v / (0.8 * mu * G)), arrive_s + 4.0)}
-control_mode = "combined"
-[road]
-left_edge_m = 5.25
-right_edge_m = -1.75
-lane_width_m = 3.5
-friction_coefficient = {mu}
-[ego]
-speed_mps = {v}
-s_m = 0.0
-vehicle = "passenger_car"
-[sensor]
-range_m = 100.0
-field_of_view_rad = 2.5
-{sensor}
-[[targets]]
-label = "target"
-s_m = {s_target}
-{target}hidden_until = {{ ego_gap_m = {gap} }}
-{extra}"""
-    )
-
+from family import family_scenario
 
 @pytest.mark.xfail(
     strict=True,
@@ -58,11 +22,12 @@ s_m = {s_target}
     "the road by 3.4 m; without noise by 0.18 m",
 )
 def test_an_evasion_near_the_friction_limit_stays_on_the_road() -> None:
-    sc = _late(
+    sc = family_scenario(
         90.0,
-        0.9,
         "pedestrian",
-        sensor="position_noise_std_m = 0.2\nvelocity_noise_std_mps = 0.3\nlatency_s = 0.1\nseed = 1\n",
+        0.9,
+        late=True,
+        sensor_toml="position_noise_std_m = 0.2\nvelocity_noise_std_mps = 0.3\nlatency_s = 0.1\nseed = 1\n",
     )
     m = aes.simulate(sc).metrics()
     assert m["evasion_side"] is not None
@@ -75,7 +40,7 @@ def test_an_evasion_near_the_friction_limit_stays_on_the_road() -> None:
     "car beyond it breaks the evasion off and the AES hits the stopped car at 21.8 m/s, the AEB-only car at 16.5",
 )
 def test_an_oncoming_car_beyond_the_sensor_range_does_not_make_the_aes_worse_than_aeb() -> None:
-    extra = f"""
+    oncoming = f"""
 [[targets]]
 label = "oncoming"
 kind = "vehicle"
@@ -84,6 +49,6 @@ d_m = 3.5
 heading_rad = {math.pi}
 speed_mps = 25.0
 """
-    m = aes.simulate(_late(90.0, 0.5, "vehicle", extra=extra)).metrics()
+    m = aes.simulate(family_scenario(90.0, "car", 0.5, late=True, extra_toml=oncoming)).metrics()
     assert m["aeb_baseline_collision"]
     assert not m["collision"] or m["impact_speed_mps"] <= m["aeb_baseline_impact_speed_mps"] + 0.05

@@ -14,49 +14,11 @@ import pytest
 
 import aes
 from aes.simulation import simulate
+from family import family_scenario
 
 G = 9.81
 
 
-def family_scenario(speed_kmh: float, target: str, mu: float, late: bool) -> aes.Scenario:
-    """A family point as the Rust harness builds it: a target in the ego lane
-    (stopped car) or crossing from the right timed to be mid-lane on arrival."""
-    v = speed_kmh / 3.6
-    stop = v * v / (2.0 * 0.9 * mu * G)
-    gap = max(0.6 * stop, 12.0) if late else min(1.5 * stop + 10.0, 95.0)
-    s_target = 2.0 + gap + v
-    arrive = (s_target - 2.0) / v
-    if target == "car":
-        kind, d, speed, heading = "vehicle", 0.0, 0.0, 0.0
-    else:
-        kind, d, speed, heading = "pedestrian", -1.5 * arrive, 1.5, math.pi / 2
-    duration = min(max(arrive + 2.0, 1.5 + v / (0.8 * mu * G)), arrive + 4.0)
-    text = f"""name = "family"
-duration_s = {duration}
-control_mode = "combined"
-
-[road]
-left_edge_m = 5.25
-right_edge_m = -1.75
-friction_coefficient = {mu}
-
-[ego]
-speed_mps = {v}
-
-[sensor]
-range_m = 100.0
-field_of_view_rad = 2.5
-
-[[targets]]
-label = "target"
-kind = "{kind}"
-s_m = {s_target}
-d_m = {d}
-heading_rad = {heading}
-speed_mps = {speed}
-hidden_until = {{ ego_gap_m = {gap} }}
-"""
-    return aes.Scenario.from_toml_str(text, file="family.toml")
 
 
 @pytest.mark.parametrize("speed_kmh", [40.0, 60.0])

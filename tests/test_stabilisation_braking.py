@@ -13,39 +13,12 @@ import math
 import numpy as np
 
 import aes
+from family import family_scenario
 
-G = 9.80665
+G = 9.81
 
 
-def _oncoming_beyond_range(mu: float) -> aes.Scenario:
-    # 90 km/h, a stopped car seen late in the ego lane; the lane to the left
-    # carries an oncoming car still beyond the 100 m sensor range when the
-    # AES evades into it: the path becomes infeasible once it is seen.
-    v = 25.0
-    gap = max(0.6 * v * v / (2 * 0.9 * mu * G), 12.0)
-    s_target = 2.0 + gap + v
-    return aes.Scenario.from_toml_str(
-        f"""name = "oncoming-beyond-range"
-duration_s = {s_target / v + 2.0}
-control_mode = "combined"
-[road]
-left_edge_m = 5.25
-right_edge_m = -1.75
-lane_width_m = 3.5
-friction_coefficient = {mu}
-[ego]
-speed_mps = {v}
-s_m = 0.0
-vehicle = "passenger_car"
-[sensor]
-range_m = 100.0
-field_of_view_rad = 2.5
-[[targets]]
-label = "car"
-kind = "vehicle"
-s_m = {s_target}
-d_m = 0.0
-hidden_until = {{ ego_gap_m = {gap} }}
+ONCOMING = f"""
 [[targets]]
 label = "oncoming"
 kind = "vehicle"
@@ -54,12 +27,14 @@ d_m = 3.5
 heading_rad = {math.pi}
 speed_mps = 25.0
 """
-    )
 
 
 def test_a_broken_evasion_brakes_at_full_capability_while_a_collision_is_predicted() -> None:
     mu = 0.5
-    result = aes.simulate(_oncoming_beyond_range(mu))
+    # 90 km/h, a stopped car seen late in the ego lane; the lane to the left
+    # carries an oncoming car still beyond the 100 m sensor range when the
+    # AES evades into it: the path becomes infeasible once it is seen.
+    result = aes.simulate(family_scenario(90.0, "car", mu, late=True, extra_toml=ONCOMING))
     s = result.series
     stabilising = s["status.aes.stabilising"] > 0.5
     threat = np.isfinite(s["status.aes.ttc_s"])

@@ -17,42 +17,9 @@ import numpy as np
 import pytest
 
 import aes
+from family import family_scenario
 
 REFERENCE_SPEED_MPS = 20.0
-
-
-def _late_detection(speed_kmh: float, kind: str, mu: float) -> aes.Scenario:
-    """A stationary car or object in the ego lane, seen at 60 % of the
-    stopping distance (braking alone cannot avoid), a free lane to the left."""
-    v = speed_kmh / 3.6
-    gap = max(0.6 * v * v / (2 * 0.9 * mu * 9.81), 12.0)
-    s_target = 2.0 + gap + v
-    size = 'length_m = 1.0\nwidth_m = 1.6\n' if kind == "static" else ""
-    duration = (s_target - 2.0) / v + 2.0
-    return aes.Scenario.from_toml_str(
-        f"""name = "late"
-duration_s = {duration}
-control_mode = "combined"
-[road]
-left_edge_m = 5.25
-right_edge_m = -1.75
-lane_width_m = 3.5
-friction_coefficient = {mu}
-[ego]
-speed_mps = {v}
-s_m = 0.0
-vehicle = "passenger_car"
-[sensor]
-range_m = 100.0
-field_of_view_rad = 2.5
-[[targets]]
-label = "target"
-kind = "{kind}"
-s_m = {s_target}
-d_m = 0.0
-{size}hidden_until = {{ ego_gap_m = {gap} }}
-"""
-    )
 
 
 def _bound_m(path: aes.Path, tracking_lag_s: float) -> float:
@@ -64,7 +31,7 @@ def _bound_m(path: aes.Path, tracking_lag_s: float) -> float:
     return tracking_lag_s**2 * (v_max / REFERENCE_SPEED_MPS) * curvature * v_max**2
 
 
-POINTS = list(itertools.product([60.0, 70.0, 80.0, 90.0, 100.0, 120.0], ["vehicle", "static"], [0.3, 0.5, 0.7, 0.9]))
+POINTS = list(itertools.product([60.0, 70.0, 80.0, 90.0, 100.0, 120.0], ["car", "object"], [0.3, 0.5, 0.7, 0.9]))
 
 
 def test_every_evasion_tracks_its_path_within_the_bound() -> None:
@@ -73,7 +40,7 @@ def test_every_evasion_tracks_its_path_within_the_bound() -> None:
     evasions = 0
     failures = []
     for speed_kmh, kind, mu in POINTS:
-        result = aes.simulate(_late_detection(speed_kmh, kind, mu))
+        result = aes.simulate(family_scenario(speed_kmh, kind, mu, late=True))
         m = result.metrics()
         if m["evasion_side"] is None:
             continue
@@ -94,16 +61,16 @@ def test_every_evasion_tracks_its_path_within_the_bound() -> None:
     assert not failures, failures
 
 
-@pytest.mark.parametrize(("speed_kmh", "kind", "mu"), [(70.0, "vehicle", 0.7), (70.0, "static", 0.9), (80.0, "vehicle", 0.9)])
+@pytest.mark.parametrize(("speed_kmh", "kind", "mu"), [(70.0, "car", 0.7), (70.0, "object", 0.9), (80.0, "car", 0.9)])
 def test_the_evasions_that_side_swiped_now_end_no_worse_than_aeb(speed_kmh: float, kind: str, mu: float) -> None:
     # Without the bound these hit at 17.0, 17.3 and 19.7 m/s where the
     # AEB-only car hit at 14.3, 14.2 and 16.8 m/s.
-    m = aes.simulate(_late_detection(speed_kmh, kind, mu)).metrics()
+    m = aes.simulate(family_scenario(speed_kmh, kind, mu, late=True)).metrics()
     assert m["aeb_baseline_collision"]
     if m["collision"]:
         assert m["impact_speed_mps"] <= m["aeb_baseline_impact_speed_mps"] + 0.05
     off = aes.simulate(
-        _late_detection(speed_kmh, kind, mu).replace({"tuning.tracking_lag_s": 0.0})
+        family_scenario(speed_kmh, kind, mu, late=True).replace({"tuning.tracking_lag_s": 0.0})
     ).metrics()
     # The bound is what makes the difference (the defect is still there without it).
     assert off["collision"] and off["impact_speed_mps"] > off["aeb_baseline_impact_speed_mps"] + 1.0
