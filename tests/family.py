@@ -13,6 +13,18 @@ import aes
 
 G = 9.81
 
+#: An oncoming car in the lane to the left, 200 m ahead at 25 m/s: beyond a
+#: 100 m sensor range when a late evasion into that lane starts.
+ONCOMING_TOML = f"""
+[[targets]]
+label = "oncoming"
+kind = "vehicle"
+s_m = 200.0
+d_m = 3.5
+heading_rad = {math.pi}
+speed_mps = 25.0
+"""
+
 
 def family_scenario(
     speed_kmh: float,

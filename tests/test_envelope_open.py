@@ -8,12 +8,10 @@ envelope scans of session 5 (docs/paper-notes.md rows 30-31).
 
 from __future__ import annotations
 
-import math
-
 import pytest
 
 import aes
-from family import family_scenario
+from family import ONCOMING_TOML, family_scenario
 
 @pytest.mark.xfail(
     strict=True,
@@ -40,15 +38,6 @@ def test_an_evasion_near_the_friction_limit_stays_on_the_road() -> None:
     "car beyond it breaks the evasion off and the AES hits the stopped car at 21.8 m/s, the AEB-only car at 16.5",
 )
 def test_an_oncoming_car_beyond_the_sensor_range_does_not_make_the_aes_worse_than_aeb() -> None:
-    oncoming = f"""
-[[targets]]
-label = "oncoming"
-kind = "vehicle"
-s_m = 200.0
-d_m = 3.5
-heading_rad = {math.pi}
-speed_mps = 25.0
-"""
-    m = aes.simulate(family_scenario(90.0, "car", 0.5, late=True, extra_toml=oncoming)).metrics()
+    m = aes.simulate(family_scenario(90.0, "car", 0.5, late=True, extra_toml=ONCOMING_TOML)).metrics()
     assert m["aeb_baseline_collision"]
     assert not m["collision"] or m["impact_speed_mps"] <= m["aeb_baseline_impact_speed_mps"] + 0.05

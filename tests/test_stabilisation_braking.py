@@ -8,25 +8,12 @@ AEB-only car's braking), not at the gentler stabilisation deceleration.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 import aes
-from family import family_scenario
+from family import ONCOMING_TOML, family_scenario
 
 G = 9.81
-
-
-ONCOMING = f"""
-[[targets]]
-label = "oncoming"
-kind = "vehicle"
-s_m = 200.0
-d_m = 3.5
-heading_rad = {math.pi}
-speed_mps = 25.0
-"""
 
 
 def test_a_broken_evasion_brakes_at_full_capability_while_a_collision_is_predicted() -> None:
@@ -34,7 +21,7 @@ def test_a_broken_evasion_brakes_at_full_capability_while_a_collision_is_predict
     # 90 km/h, a stopped car seen late in the ego lane; the lane to the left
     # carries an oncoming car still beyond the 100 m sensor range when the
     # AES evades into it: the path becomes infeasible once it is seen.
-    result = aes.simulate(family_scenario(90.0, "car", mu, late=True, extra_toml=ONCOMING))
+    result = aes.simulate(family_scenario(90.0, "car", mu, late=True, extra_toml=ONCOMING_TOML))
     s = result.series
     stabilising = s["status.aes.stabilising"] > 0.5
     threat = np.isfinite(s["status.aes.ttc_s"])
