@@ -131,6 +131,20 @@ struct Cycle {
 }
 
 impl Cycle {
+    /// The cycle after `scene` was stepped through warm-up (standard tuning,
+    /// μ 1, 30 ms in, straight along the road).
+    fn warmed_up(scene: aes_bench::Scene) -> Self {
+        Cycle {
+            aes: warmed_up_aes(&scene, Tuning::standard()).expect("aes"),
+            targets: scene.targets,
+            drivable: scene.drivable,
+            ego: scene.ego,
+            time_s: 0.03,
+            heading_to_road_rad: 0.0,
+            mu: 1.0,
+        }
+    }
+
     fn input(&self) -> StepInput<'_> {
         let mut input = StepInput::nominal(self.time_s, self.ego, &self.targets, &self.drivable);
         input.heading_to_road_rad = self.heading_to_road_rad;
@@ -145,15 +159,7 @@ fn fixture(name: &str) -> Box<Cycle> {
     let cycle = match name {
         "step" => {
             let s = scene(7, 8).expect("scene");
-            Cycle {
-                aes: warmed_up_aes(&s, Tuning::standard()).expect("aes"),
-                targets: s.targets,
-                drivable: s.drivable,
-                ego: s.ego,
-                time_s: 0.03,
-                heading_to_road_rad: 0.0,
-                mu: 1.0,
-            }
+            Cycle::warmed_up(s)
         }
         "regulation" => {
             let (aes, targets, drivable, ego, time_s) = regulating_aes().expect("fixture");
@@ -191,15 +197,7 @@ fn fixture(name: &str) -> Box<Cycle> {
         }
         "standby" => {
             let s = standby_scene().expect("scene");
-            Cycle {
-                aes: warmed_up_aes(&s, Tuning::standard()).expect("aes"),
-                targets: s.targets,
-                drivable: s.drivable,
-                ego: s.ego,
-                time_s: 0.03,
-                heading_to_road_rad: 0.0,
-                mu: 1.0,
-            }
+            Cycle::warmed_up(s)
         }
         "standby_empty" => {
             let s = aes_bench::Scene {
@@ -210,15 +208,7 @@ fn fixture(name: &str) -> Box<Cycle> {
                     ..EgoState::default()
                 },
             };
-            Cycle {
-                aes: warmed_up_aes(&s, Tuning::standard()).expect("aes"),
-                targets: s.targets,
-                drivable: s.drivable,
-                ego: s.ego,
-                time_s: 0.03,
-                heading_to_road_rad: 0.0,
-                mu: 1.0,
-            }
+            Cycle::warmed_up(s)
         }
         other => panic!("unknown workload {other}"),
     };
