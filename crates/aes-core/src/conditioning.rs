@@ -326,7 +326,9 @@ pub struct Conditioned {
     /// Targets in range, in `targets_in_road` (0 when `perception_ok` is
     /// false: nothing was conditioned).
     pub targets_in_range: usize,
-    /// Targets dropped: implausible or invalid after the frame change.
+    /// Targets dropped: refused for capacity by the caller's set
+    /// ([`TargetSet::refused_for_capacity`]), implausible, or invalid after
+    /// the frame change.
     pub dropped_targets: usize,
 }
 
@@ -383,7 +385,10 @@ impl Conditioning {
     /// Copies the targets of `from` (vehicle frame) into `out`, expressed in
     /// the frame F given by `frame_from_vehicle` (the vehicle's pose in F).
     /// Targets farther than `max_target_range_m` are left out; implausible
-    /// and invalid ones too (counted in the second value). Returns (targets
+    /// and invalid ones too (counted in the second value, which starts at
+    /// the targets `from` refused for capacity,
+    /// [`TargetSet::refused_for_capacity`]: the caller's selection dropped
+    /// them, and they are reported, never silently lost). Returns (targets
     /// in `out`, dropped).
     pub fn targets_in_frame(
         &self,
@@ -392,7 +397,7 @@ impl Conditioning {
         out: &mut TargetSet,
     ) -> (usize, usize) {
         out.clear();
-        let mut dropped: usize = 0;
+        let mut dropped: usize = from.refused_for_capacity();
         for tracked in from.iter() {
             let t = tracked.target();
             if !self.plausibility.target_is_plausible(tracked) {

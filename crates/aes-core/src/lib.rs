@@ -16,6 +16,7 @@
 //! | §IV-D Path selection                | [`selection`]     |
 //! | §IV-E Evasive trigger (TTC vs TTE)  | [`trigger`]       |
 //! | threat gating (no planning without a threat) | [`threat`] |
+//! | relevance before capacity (which targets a full set keeps) | [`relevance`] |
 //! | §IV-F State control                 | [`state_machine`] |
 //! | §IV-G Motion control                | [`control`]       |
 //! | input conditioning (frames, plausibility, time) | [`conditioning`], [`geometry`] |
@@ -47,6 +48,7 @@ pub mod path;
 pub mod planner;
 pub mod policy;
 pub mod ranking;
+pub mod relevance;
 pub mod road;
 pub mod selection;
 pub mod state_machine;

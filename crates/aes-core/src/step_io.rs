@@ -179,7 +179,11 @@ pub struct StepOutput {
     pub manoeuvre_time_s: Option<f64>,
     /// Targets in range used this cycle.
     pub targets_in_range: usize,
-    /// Targets dropped this cycle: implausible ([`crate::conditioning::PlausibilityLimits::target_is_plausible`]) or
+    /// Targets dropped this cycle, i.e. offered but not used: refused for
+    /// capacity by the input's [`TargetSet`] (the caller's relevance
+    /// selection left them out, [`TargetSet::refused_for_capacity`],
+    /// [`crate::relevance`]), implausible
+    /// ([`crate::conditioning::PlausibilityLimits::target_is_plausible`]) or
     /// invalid after the frame change (out of range are not counted).
     pub dropped_targets: usize,
     /// The input problem of this cycle, if any.

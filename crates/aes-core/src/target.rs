@@ -44,6 +44,7 @@ use crate::error::{check_finite, check_non_negative, AesError};
 use crate::geometry::{MotionBound, Obb};
 use crate::limits::{MAX_PREDICTED_POINTS, MAX_TARGETS};
 use crate::math::{abs, hypot, sin, sin_cos, wrap_angle};
+use crate::relevance::{select_most_relevant, Corridor};
 use crate::road::sinc;
 
 /// What a target is (informational; the prediction does not depend on it,
@@ -482,10 +483,22 @@ impl TrackedTarget {
     }
 }
 
-/// Up to [`MAX_TARGETS`] validated targets.
+/// Up to [`MAX_TARGETS`] validated targets, and the count of targets it
+/// refused for capacity ([`TargetSet::refused_for_capacity`]).
+///
+/// A caller with more candidates than [`MAX_TARGETS`] fills the set with
+/// [`TargetSet::fill_most_relevant`] (the most relevant kept,
+/// [`crate::relevance`]); a [`TargetSet::push`] beyond the capacity is
+/// refused with [`AesError::CapacityExceeded`]. Either way the refused
+/// targets are counted, and [`crate::aes::Aes::step`] reports them in
+/// [`crate::aes::StepOutput::dropped_targets`]: a set that could not hold
+/// everything never reads as complete.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct TargetSet {
     entries: Vec<TrackedTarget, MAX_TARGETS>,
+    /// Targets offered beyond the capacity and not kept since the last
+    /// [`TargetSet::clear`].
+    refused_for_capacity: usize,
 }
 
 impl TargetSet {
@@ -494,6 +507,7 @@ impl TargetSet {
     pub const fn new() -> Self {
         Self {
             entries: Vec::new(),
+            refused_for_capacity: 0,
         }
     }
 
@@ -501,7 +515,8 @@ impl TargetSet {
     ///
     /// # Errors
     /// [`Target::validate`]'s errors; [`AesError::CapacityExceeded`]
-    /// (`what = "targets"`) when the set already holds [`MAX_TARGETS`].
+    /// (`what = "targets"`) when the set already holds [`MAX_TARGETS`]
+    /// (the refusal is counted in [`TargetSet::refused_for_capacity`]).
     pub fn push(&mut self, target: Target) -> Result<(), AesError> {
         self.push_tracked(target, Prediction::Ctra)
     }
@@ -520,22 +535,57 @@ impl TargetSet {
 
     fn push_tracked(&mut self, target: Target, prediction: Prediction) -> Result<(), AesError> {
         target.validate()?;
-        self.entries
-            .push(TrackedTarget {
-                heading_sin_cos: sin_cos(target.heading_rad),
-                pose0: target.box_at(target.x_m, target.y_m, target.heading_rad),
-                target,
-                prediction,
-            })
-            .map_err(|_| AesError::CapacityExceeded {
+        let pushed = self.entries.push(TrackedTarget {
+            heading_sin_cos: sin_cos(target.heading_rad),
+            pose0: target.box_at(target.x_m, target.y_m, target.heading_rad),
+            target,
+            prediction,
+        });
+        if pushed.is_err() {
+            self.refused_for_capacity = self.refused_for_capacity.saturating_add(1);
+            return Err(AesError::CapacityExceeded {
                 what: "targets",
                 capacity: MAX_TARGETS,
-            })
+            });
+        }
+        Ok(())
     }
 
-    /// Removes every target.
+    /// Replaces the contents with the [`MAX_TARGETS`] most relevant of
+    /// `candidates` (CTRA, in the vehicle frame of `corridor`), in their
+    /// input order: [`crate::relevance::select_most_relevant`] by
+    /// [`Corridor::key`], ties to the lower index. `candidates` may be any
+    /// length; the selection is allocation-free, O(len · [`MAX_TARGETS`]).
+    /// Returns how many candidates are not in the set: those beyond the
+    /// capacity (also counted in [`TargetSet::refused_for_capacity`]) and
+    /// those [`Target::validate`] refuses (a non-finite target ranks last,
+    /// so it displaces nothing valid).
+    pub fn fill_most_relevant(&mut self, corridor: &Corridor, candidates: &[Target]) -> usize {
+        self.clear();
+        let mut kept: Vec<usize, MAX_TARGETS> = Vec::new();
+        let beyond = select_most_relevant(candidates.iter().map(|t| corridor.key(t)), &mut kept);
+        let mut invalid: usize = 0;
+        for target in kept.iter().filter_map(|&i| candidates.get(i)) {
+            if self.push(*target).is_err() {
+                invalid = invalid.saturating_add(1);
+            }
+        }
+        self.refused_for_capacity = self.refused_for_capacity.saturating_add(beyond);
+        beyond.saturating_add(invalid)
+    }
+
+    /// Targets offered beyond the capacity and not kept since the last
+    /// [`TargetSet::clear`] (refused pushes and the candidates
+    /// [`TargetSet::fill_most_relevant`] left out).
+    #[must_use]
+    pub fn refused_for_capacity(&self) -> usize {
+        self.refused_for_capacity
+    }
+
+    /// Removes every target (and resets the capacity count).
     pub fn clear(&mut self) {
         self.entries.clear();
+        self.refused_for_capacity = 0;
     }
 
     /// Number of targets.
@@ -825,6 +875,7 @@ mod tests {
             })
         );
         assert_eq!(set.len(), MAX_TARGETS);
+        assert_eq!(set.refused_for_capacity(), 1);
         let mut bad = walker(1.0, 0.0, 0.0);
         bad.length_m = f64::NAN;
         let mut small = TargetSet::new();
