@@ -71,7 +71,10 @@
 //! - A filter whose innovation covariance is not positive definite (never
 //!   expected; guards the arithmetic) is re-initialised the same way.
 //! - No room for a new track: the detection is counted in
-//!   [`TrackerReport::capacity_dropped`].
+//!   [`TrackerReport::capacity_dropped`] ([`TargetTracker::update`], list
+//!   order); with [`TargetTracker::update_by_relevance`] it replaces the
+//!   least relevant track when it is more relevant
+//!   ([`TrackerReport::evicted`], [`crate::relevance`]).
 //!
 //! So every output is finite: states come only from finite, range-checked
 //! detections and from predictions over bounded times.
@@ -84,11 +87,14 @@
 //! grow the target's box by a multiple of it (the simulator's adapter adds
 //! `box_margin_sigmas · σ(0)` to each side).
 
+use core::cmp::Ordering;
+
 use heapless::Vec;
 
 use crate::error::{check_non_negative, check_positive, check_range, AesError};
 use crate::limits::{MAX_SPEED_MPS, MAX_TRACKS};
 use crate::math::{abs, atan2, hypot, sqrt};
+use crate::relevance::RelevanceKey;
 use crate::target::{Target, TargetKind};
 
 /// Oldest measurement accepted, s before the cycle time: a sensor pipeline
@@ -498,6 +504,10 @@ pub struct TrackerReport {
     pub out_of_sequence: usize,
     /// Detections dropped for lack of track capacity.
     pub capacity_dropped: usize,
+    /// Tracks replaced by a more relevant new detection for lack of capacity
+    /// ([`TargetTracker::update_by_relevance`]; the new track is counted in
+    /// `created` too).
+    pub evicted: usize,
     /// Tracks re-initialised (gate exceeded: teleport).
     pub track_resets: usize,
     /// Tracks deleted after their coast timeout.
@@ -590,11 +600,41 @@ impl TargetTracker {
 
     /// One cycle at time `now_s` with this cycle's `detections` (module
     /// docs for every reaction). Bounded: |detections|² + |detections| × [`MAX_TRACKS`].
+    /// A detection that finds no room for its track is dropped (in list
+    /// order); [`TargetTracker::update_by_relevance`] keeps the most
+    /// relevant instead.
     pub fn update(
         &self,
         state: &mut TrackerState,
         now_s: f64,
         detections: &[Detection],
+    ) -> TrackerReport {
+        // Every key equal: no track is ever evicted, the same bits as a
+        // tracker without relevance.
+        self.update_by_relevance(state, now_s, detections, |_| RelevanceKey::NEVER)
+    }
+
+    /// [`TargetTracker::update`] with relevance before capacity
+    /// ([`crate::relevance`]): when a detection needs a new track and all
+    /// [`MAX_TRACKS`] are taken, `key` ranks the new track (its target at
+    /// `now_s`, in the ground frame of the detections) against every
+    /// existing track (its [`Track::output_at`] `now_s`); the least relevant
+    /// track (ties: the later in track order) is replaced by the new one
+    /// when the new one is strictly more relevant (counted in
+    /// [`TrackerReport::evicted`]), else the detection is dropped and
+    /// counted in [`TrackerReport::capacity_dropped`]. Over the cycle this
+    /// is a partial selection of the tracks and the new detections: a
+    /// threat listed after [`MAX_TRACKS`] irrelevant detections gets a
+    /// track in its first cycle, and a coasting track (a car that left the
+    /// field of view) stays while it outranks the new ones. Bounded:
+    /// |detections|² + |detections| × [`MAX_TRACKS`] (track outputs and
+    /// keys).
+    pub fn update_by_relevance(
+        &self,
+        state: &mut TrackerState,
+        now_s: f64,
+        detections: &[Detection],
+        mut key: impl FnMut(&Target) -> RelevanceKey,
     ) -> TrackerReport {
         let mut report = TrackerReport::default();
         let backwards = match state.last_time_s {
@@ -635,12 +675,12 @@ impl TargetTracker {
                     }
                 }
                 None => {
-                    if state
-                        .tracks
-                        .push(Track::new(d, &self.config, now_s))
-                        .is_ok()
-                    {
+                    let new = Track::new(d, &self.config, now_s);
+                    if state.tracks.push(new).is_ok() {
                         report.created = report.created.saturating_add(1);
+                    } else if self.evict_for(state, &new, now_s, &mut key) {
+                        report.created = report.created.saturating_add(1);
+                        report.evicted = report.evicted.saturating_add(1);
                     } else {
                         report.capacity_dropped = report.capacity_dropped.saturating_add(1);
                     }
@@ -652,6 +692,35 @@ impl TargetTracker {
         state.tracks.retain(|t| !(now_s - t.received_s > timeout));
         report.deleted = before.saturating_sub(state.tracks.len());
         report
+    }
+
+    /// Replaces the least relevant track (ties: the later) by `new` when
+    /// `new` is strictly more relevant; whether it did.
+    fn evict_for(
+        &self,
+        state: &mut TrackerState,
+        new: &Track,
+        now_s: f64,
+        key: &mut impl FnMut(&Target) -> RelevanceKey,
+    ) -> bool {
+        let new_key = key(&new.output_at(&self.config, now_s).target);
+        let mut worst: Option<(usize, RelevanceKey)> = None;
+        for (slot, track) in state.tracks.iter().enumerate() {
+            let k = key(&track.output_at(&self.config, now_s).target);
+            match worst {
+                Some((_, w)) if k.total_cmp(&w) == Ordering::Less => {}
+                _ => worst = Some((slot, k)),
+            }
+        }
+        match worst {
+            Some((slot, w)) if new_key.total_cmp(&w) == Ordering::Less => {
+                state.tracks.get_mut(slot).is_some_and(|t| {
+                    *t = *new;
+                    true
+                })
+            }
+            _ => false,
+        }
     }
 }
 
@@ -953,6 +1022,69 @@ mod tests {
             (r.created, r.capacity_dropped),
             (MAX_TRACKS, 40 - MAX_TRACKS)
         );
+    }
+
+    /// With a relevance key, a detection listed after MAX_TRACKS less
+    /// relevant ones gets a track in its first cycle (evicting the least
+    /// relevant), keeps it in the next cycles without churn, and a less
+    /// relevant newcomer never evicts.
+    #[test]
+    fn a_relevant_detection_beyond_capacity_evicts_the_least_relevant_track() {
+        use crate::relevance::Corridor;
+        let tr = tracker(0.2, 0.2);
+        let corridor = Corridor {
+            left_m: 2.75,
+            right_m: -2.75,
+            rear_m: -2.5,
+            horizon_s: 8.3,
+            road_curvature_per_m: 0.0,
+            heading_to_road_rad: 0.0,
+        };
+        let detection = |id: u32, x_m: f64, y_m: f64, time_s: f64| Detection {
+            id,
+            kind: TargetKind::Pedestrian,
+            time_s,
+            x_m,
+            y_m,
+            heading_rad: 0.0,
+            vx_mps: 0.0,
+            vy_mps: 0.0,
+            length_m: 0.4,
+            width_m: 0.6,
+        };
+        let scene = |time_s: f64| {
+            let mut d: std::vec::Vec<Detection> = (0..60)
+                .map(|i| detection(i, 10.0 + f64::from(i), -4.5, time_s))
+                .collect();
+            d.push(detection(60, 70.0, 0.0, time_s));
+            d
+        };
+        let mut state = TrackerState::new();
+        let r = tr.update_by_relevance(&mut state, 0.0, &scene(0.0), |t| corridor.key(t));
+        assert!(state.tracks().iter().any(|t| t.id() == 60));
+        // The kept: the in-lane one and the 31 nearest sidewalk ones.
+        let mut ids: std::vec::Vec<u32> = state.tracks().iter().map(Track::id).collect();
+        ids.sort_unstable();
+        let mut expected: std::vec::Vec<u32> = (0..31).collect();
+        expected.push(60);
+        assert_eq!(ids, expected);
+        assert_eq!(r.evicted, 1);
+        assert_eq!(r.created, MAX_TRACKS + 1);
+        assert_eq!(r.capacity_dropped, 61 - MAX_TRACKS - 1);
+        // Next cycles: the same tracks, updated, nothing evicted.
+        for k in 1..5 {
+            let t = 0.1 * f64::from(k);
+            let r = tr.update_by_relevance(&mut state, t, &scene(t), |t| corridor.key(t));
+            assert_eq!((r.evicted, r.updated), (0, MAX_TRACKS), "{k}");
+            let mut again: std::vec::Vec<u32> = state.tracks().iter().map(Track::id).collect();
+            again.sort_unstable();
+            assert_eq!(again, expected);
+        }
+        // Without a key (list order) the in-lane one is dropped.
+        let mut plain = TrackerState::new();
+        let r = tr.update(&mut plain, 0.0, &scene(0.0));
+        assert!(!plain.tracks().iter().any(|t| t.id() == 60));
+        assert_eq!((r.evicted, r.capacity_dropped), (0, 61 - MAX_TRACKS));
     }
 
     #[test]
