@@ -840,3 +840,54 @@ fn a_path_too_long_for_the_controller_is_never_started() {
         "the case must plan paths beyond the capacity"
     );
 }
+
+/// Relevance before capacity (issue #13): a set filled with more
+/// candidates than it holds keeps the most relevant, and the step reports
+/// the ones it could not take in `dropped_targets` (never "fine"); a push
+/// refused for capacity is reported the same way.
+#[test]
+fn targets_beyond_capacity_are_reported_and_the_relevant_one_is_kept() {
+    use aes_core::limits::MAX_TARGETS;
+    use aes_core::relevance::Corridor;
+    use aes_core::target::{Target, TargetKind};
+    let sidewalk = |i: u32| Target {
+        x_m: 10.0 + f64::from(i),
+        y_m: -6.0,
+        heading_rad: 0.0,
+        speed_mps: 0.0,
+        length_m: 0.4,
+        width_m: 0.6,
+        yaw_rate_radps: 0.0,
+        accel_mps2: 0.0,
+        kind: TargetKind::Pedestrian,
+    };
+    let mut candidates: Vec<Target> = (0..30).map(sidewalk).collect();
+    candidates.push(Target::stationary(35.0, 0.0, 0.0, 4.5, 1.8));
+    let mut sim = Sim::new(ControlMode::Combined, vec![]);
+    sim.run_until(AesState::Standby, 3).unwrap();
+    let config = sim.aes.config().clone();
+    let out = sim.step_with(|c| {
+        let corridor = Corridor::new(
+            &config.vehicle,
+            &config.tuning,
+            &c.drivable,
+            c.heading_to_road_rad,
+        );
+        let not_kept = c.targets.fill_most_relevant(&corridor, &candidates);
+        assert_eq!(not_kept, candidates.len() - MAX_TARGETS);
+        assert!(c
+            .targets
+            .iter()
+            .any(|t| t.target().kind == TargetKind::Static));
+    });
+    assert_eq!(out.dropped_targets, candidates.len() - MAX_TARGETS);
+    assert_eq!(out.targets_in_range, MAX_TARGETS);
+    // A push beyond the capacity: refused and reported.
+    let out = sim.step_with(|c| {
+        for i in 0..17 {
+            let pushed = c.targets.push(sidewalk(i));
+            assert_eq!(pushed.is_ok(), i < 16, "{i}");
+        }
+    });
+    assert_eq!(out.dropped_targets, 1);
+}
