@@ -41,9 +41,19 @@
 //!   evading_with_braking; `aes.decel_request_mps2`, `aes.braking_avoids`)
 //!   as `aes.*` status channels.
 //!
-//! Capacity: more sensed objects than `aes_core::limits::MAX_TARGETS` are
-//! refused by the core's `TargetSet`; the adapter reports the number it
-//! could not pass as `aes.adapter_dropped`.
+//! Capacity, relevance before capacity ([`aes_core::relevance`]): the
+//! sensor model reports every visible object (no cap); the tracker holds
+//! `aes_core::limits::MAX_TRACKS` tracks and the core's `TargetSet`
+//! `aes_core::limits::MAX_TARGETS` targets. Both keep the **most
+//! relevant**, by the core's key against the cycle's corridor
+//! (`Corridor::new` from the AES's vehicle, tuning, this cycle's drivable
+//! space and heading to the road): the tracker replaces its least relevant
+//! track when a more relevant detection finds it full
+//! (`TargetTracker::update_by_relevance`), the set keeps the most relevant
+//! tracks and obstacles (`TargetSet::fill_most_relevant`; the core reports
+//! those in `StepOutput::dropped_targets`). A pedestrian in the lane listed
+//! after 60 on the sidewalk is kept. The adapter reports every sensed
+//! object it could not pass (tracker and set) as `aes.adapter_dropped`.
 
 use std::borrow::Cow;
 
@@ -51,6 +61,7 @@ use aes_core::aes::{Aes, AesConfig, EgoState, Faults, StepInput, StepOutput};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M, REAR_EXTENT_M};
 use aes_core::math::{abs, atan2, hypot, sin_cos};
 use aes_core::policy::Intervention;
+use aes_core::relevance::Corridor;
 use aes_core::road::to_road;
 use aes_core::state_machine::{AesState, TransitionReason};
 use aes_core::target::{Target, TargetKind, TargetSet};
@@ -287,8 +298,14 @@ impl AesController {
     }
 
     /// Fills the target set from the tracked targets and the sensed
-    /// obstacles; returns how many did not fit.
-    fn fill_targets(&mut self, t_s: f64, input: &ControllerInput) -> usize {
+    /// obstacles, the most relevant first (relevance before capacity,
+    /// [`aes_core::relevance`], by `corridor`: the tracker replaces its
+    /// least relevant track when a more relevant detection finds it full,
+    /// the target set keeps the `MAX_TARGETS` most relevant of the tracks
+    /// and obstacles); returns how many sensed objects were not passed
+    /// (detections the full tracker dropped, tracks it replaced, tracks and
+    /// obstacles the set left out).
+    fn fill_targets(&mut self, t_s: f64, input: &ControllerInput, corridor: &Corridor) -> usize {
         self.targets.clear();
         let e = &input.ego;
         let (s, c) = sin_cos(e.yaw_rad);
@@ -308,8 +325,23 @@ impl AesController {
                 width_m: t.width_m,
             })
             .collect();
-        self.tracker_report = self.tracker.update(&mut self.tracks, t_s, &detections);
-        let mut dropped: usize = 0;
+        // The tracker's targets are in the odometry frame: keyed in the
+        // current vehicle frame.
+        let vehicle_frame = |g: &Target| {
+            let (dx, dy) = (g.x_m - e.x_m, g.y_m - e.y_m);
+            Target {
+                x_m: c * dx + s * dy,
+                y_m: -s * dx + c * dy,
+                heading_rad: g.heading_rad - e.yaw_rad,
+                ..*g
+            }
+        };
+        self.tracker_report =
+            self.tracker
+                .update_by_relevance(&mut self.tracks, t_s, &detections, |g| {
+                    corridor.key(&vehicle_frame(g))
+                });
+        let mut candidates: Vec<Target> = Vec::new();
         let outputs: Vec<_> = self.tracks.targets_at(self.tracker.config(), t_s).collect();
         self.speed_history
             .retain(|(id, _)| outputs.iter().any(|o| o.id == *id));
@@ -319,31 +351,31 @@ impl AesController {
             } else {
                 deceleration_mps2(&mut self.speed_history, out.id, t_s, out.target.speed_mps)
             };
-            let g = Target {
+            let g = vehicle_frame(&Target {
                 accel_mps2,
                 ..out.target
-            };
-            let (dx, dy) = (g.x_m - e.x_m, g.y_m - e.y_m);
+            });
             let margin = 2.0 * BOX_MARGIN_SIGMAS * out.position_std_m();
-            let target = Target {
-                x_m: c * dx + s * dy,
-                y_m: -s * dx + c * dy,
-                heading_rad: g.heading_rad - e.yaw_rad,
+            candidates.push(Target {
                 length_m: g.length_m + margin,
                 width_m: g.width_m + margin,
                 ..g
-            };
-            if self.targets.push(target).is_err() {
-                dropped = dropped.saturating_add(1);
-            }
+            });
         }
         for o in &input.obstacles {
-            let target = Target::stationary(o.x_m, o.y_m, o.heading_rad, o.length_m, o.width_m);
-            if self.targets.push(target).is_err() {
-                dropped = dropped.saturating_add(1);
-            }
+            candidates.push(Target::stationary(
+                o.x_m,
+                o.y_m,
+                o.heading_rad,
+                o.length_m,
+                o.width_m,
+            ));
         }
-        dropped
+        let not_kept = self.targets.fill_most_relevant(corridor, &candidates);
+        let r = &self.tracker_report;
+        not_kept
+            .saturating_add(r.capacity_dropped)
+            .saturating_add(r.evicted)
     }
 
     /// The lateral limits (left, right) of the drivable space relative to
@@ -442,7 +474,6 @@ impl Controller for AesController {
     }
 
     fn step(&mut self, t_s: f64, input: &ControllerInput) -> ActuatorRequest {
-        let dropped = self.fill_targets(t_s, input);
         self.stepped = false;
         // The road cannot be expressed as a drivable space (e.g. the ego off
         // the road): no evasion is possible, but the braking must still
@@ -462,6 +493,14 @@ impl Controller for AesController {
                 }
             },
         };
+        let config = self.aes.config();
+        let corridor = Corridor::new(
+            &config.vehicle,
+            &config.tuning,
+            &drivable,
+            input.road.heading_relative_rad,
+        );
+        let dropped = self.fill_targets(t_s, input, &corridor);
         let e = &input.ego;
         let step_input = StepInput {
             time_s: t_s,
@@ -540,7 +579,9 @@ pub struct AesStatus {
     pub paths_feasible: usize,
     /// Targets within range.
     pub targets_in_range: usize,
-    /// Sensed objects the adapter could not pass (capacity).
+    /// Sensed objects the adapter could not pass (capacity: detections the
+    /// full tracker dropped, tracks it replaced by more relevant ones,
+    /// tracks and obstacles the target set left out).
     pub adapter_dropped: usize,
     /// Time since the manoeuvre started, s (NaN outside one).
     pub manoeuvre_time_s: Option<f64>,
