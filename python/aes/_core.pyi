@@ -1242,7 +1242,7 @@ class Tuning:
     - ``tte_factor``: TTE = tte_factor · (t8 − t0), dimensionless in (0, 1].
     - ``trigger_margin_s``: Trigger window t_margin, s.
     - ``warning_time_s``: Warning time t_warning, s.
-    - ``max_target_range_m``: Targets farther than this from the ego are out of range, m.
+    - ``max_target_range_m``: Targets whose box lies wholly farther than this from the ego's CoG are out of range, m.
     - ``handback_lateral_drift_m``: Lateral drift allowed over the horizon after the hand-back (sets the stability bounds), m.
     - ``stabilisation_decel_mps2``: Deceleration of the stabilisation phase, m/s².
     - ``controller_poles_per_s``: The two freely placed closed-loop poles (σ1, σ2), real and < 0, 1/s.
@@ -1378,7 +1378,7 @@ class Tuning:
     @property
     def max_target_range_m(self) -> builtins.float:
         r"""
-        Targets farther than this from the ego are out of range, m.
+        Targets whose box lies wholly farther than this from the ego's CoG are out of range, m.
         """
     @property
     def handback_lateral_drift_m(self) -> builtins.float:

@@ -384,7 +384,8 @@ impl Conditioning {
 
     /// Copies the targets of `from` (vehicle frame) into `out`, expressed in
     /// the frame F given by `frame_from_vehicle` (the vehicle's pose in F).
-    /// Targets farther than `max_target_range_m` are left out; implausible
+    /// Targets whose box lies wholly farther than `max_target_range_m` from
+    /// the CoG (centre distance less half the box diagonal) are left out; implausible
     /// and invalid ones too (counted in the second value, which starts at
     /// the targets `from` refused for capacity,
     /// [`TargetSet::refused_for_capacity`]: the caller's selection dropped
@@ -404,7 +405,11 @@ impl Conditioning {
                 dropped = dropped.saturating_add(1);
                 continue;
             }
-            if !(hypot(t.x_m, t.y_m) <= self.max_target_range_m) {
+            // In range when any part of its box may be: the centre's
+            // distance less the box's half diagonal (a 4.5 m car 100 m
+            // ahead of a front-bumper sensor is 104 m from the CoG).
+            let reach_m = 0.5 * hypot(t.length_m, t.width_m);
+            if !(hypot(t.x_m, t.y_m) - reach_m <= self.max_target_range_m) {
                 continue;
             }
             if push_in_frame(tracked, frame_from_vehicle, out).is_err() {

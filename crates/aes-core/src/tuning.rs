@@ -85,7 +85,8 @@ pub struct Tuning {
     pub trigger_margin_s: f64,
     /// Warning time t_warning, s.
     pub warning_time_s: f64,
-    /// Targets farther than this from the ego are out of range, m.
+    /// Targets whose box lies wholly farther than this from the ego's CoG
+    /// are out of range, m.
     pub max_target_range_m: f64,
     /// Lateral drift d_h the car may make, if nobody steers, over the
     /// post-manoeuvre horizon after the AES hands it back, m: sets the

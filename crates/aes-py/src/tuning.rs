@@ -248,7 +248,7 @@ py_record! {
         trigger_margin_s: f64 = s.inner.trigger_margin_s => real;
         /// Warning time t_warning, s.
         warning_time_s: f64 = s.inner.warning_time_s => real;
-        /// Targets farther than this from the ego are out of range, m.
+        /// Targets whose box lies wholly farther than this from the ego's CoG are out of range, m.
         max_target_range_m: f64 = s.inner.max_target_range_m => real;
         /// Lateral drift allowed over the horizon after the hand-back (sets the stability bounds), m.
         handback_lateral_drift_m: f64 = s.inner.handback_lateral_drift_m => real;
