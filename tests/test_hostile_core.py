@@ -257,3 +257,50 @@ def test_scenario_pairs_with_more_than_two_numbers_are_refused():
         aes.Scenario.from_toml_str(base + driver)
     ok = aes.Scenario.from_toml_str(base + driver.replace(", 7.0", ""))
     assert ok.to_dict()["driver"]["steering_wheel_profile"] == [[1.0, 0.0], [2.0, 0.1]]
+
+
+# The two item-5 leftovers: the per-wheel brake force has a plausibility
+# bound, and the body may not be narrower than the track. The core's
+# `Vehicle::validate` refuses both, so keywords, `replace`, vehicle TOML files
+# and scenario files all do.
+
+
+@pytest.mark.parametrize("force", [1e300, 1.7976931348623157e308, 1.0001e7, 0.5])
+def test_an_implausible_brake_force_is_refused_naming_the_field(vehicle, tmp_path, force):
+    with pytest.raises(ValueError, match=r"^max_brake_force_per_wheel_n: must be in \[1, 1e7\] N") as info:
+        vehicle.replace(max_brake_force_per_wheel_n=force)
+    assert info.value.field == "max_brake_force_per_wheel_n"
+    with pytest.raises(ValueError, match="max_brake_force_per_wheel_n"):
+        aes.Vehicle(**{**vehicle.to_dict(), "max_brake_force_per_wheel_n": force})
+    file = tmp_path / "vehicle.toml"
+    file.write_text("".join(f"{k} = {v!r}\n" for k, v in {**vehicle.to_dict(), "max_brake_force_per_wheel_n": force}.items()))
+    with pytest.raises(ValueError, match="max_brake_force_per_wheel_n") as info:
+        aes.Vehicle.from_toml(file)
+    assert info.value.field == "max_brake_force_per_wheel_n"
+    assert vehicle.replace(max_brake_force_per_wheel_n=1e7).max_brake_force_per_wheel_n == 1e7
+
+
+def test_a_body_narrower_than_its_track_is_refused_naming_both_fields(vehicle, tmp_path):
+    with pytest.raises(ValueError, match=r"^width_m: must be >= track_width_m") as info:
+        vehicle.replace(width_m=1.0)
+    assert info.value.field == "width_m"
+    with pytest.raises(ValueError, match=r"^width_m: .*track_width_m"):
+        vehicle.replace(track_width_m=2.0)
+    assert vehicle.replace(width_m=vehicle.track_width_m).width_m == vehicle.track_width_m
+    file = tmp_path / "vehicle.toml"
+    file.write_text("".join(f"{k} = {v!r}\n" for k, v in {**vehicle.to_dict(), "width_m": 1.2}.items()))
+    with pytest.raises(ValueError, match=r"width_m: .*track_width_m"):
+        aes.Vehicle.from_toml(file)
+
+
+@pytest.mark.parametrize(
+    ("override", "field"),
+    [("max_brake_force_per_wheel_n = 1e300", "max_brake_force_per_wheel_n"), ("width_m = 1.0", "width_m")],
+)
+def test_scenario_files_share_the_vehicle_bounds(override, field):
+    base = aes.Scenario.from_catalog("vru-no-threat").toml
+    assert "[ego]\nspeed_mps = 20.0\n" in base
+    text = base.replace("[ego]\n", f'[ego]\nvehicle = {{ preset = "passenger_car", {override} }}\n', 1)
+    assert aes.Scenario.from_toml_str(text.replace(override, "width_m = 1.9")).vehicle.width_m == 1.9
+    with pytest.raises(ValueError, match=rf"ego\.vehicle.*{field}"):
+        aes.Scenario.from_toml_str(text)

@@ -1483,7 +1483,7 @@ class Vehicle:
     Raises `TypeError` for a missing or unknown keyword or a value that is
     not a real number (`bool` is refused), `InputError` for a field that is
     non-finite, out of range or inconsistent (e.g. `length_m` shorter than
-    wheelbase + front overhang).
+    wheelbase + front overhang, `width_m` narrower than `track_width_m`).
     
     Every field is a required keyword argument:
     - ``mass_kg``: Total mass m, kg.
@@ -1498,9 +1498,9 @@ class Vehicle:
     - ``max_road_wheel_rate_radps``: Largest road-wheel steering rate of the actuator, rad/s.
     - ``steering_ratio``: Steering-wheel angle per road-wheel angle, dimensionless.
     - ``length_m``: Body length (bumper to bumper), m.
-    - ``width_m``: Body width (without mirrors), m.
+    - ``width_m``: Body width (without mirrors), m, in [0.3, 5] and at least `track_width_m`.
     - ``front_overhang_m``: Front overhang: front axle to front bumper, m.
-    - ``max_brake_force_per_wheel_n``: Largest brake force one wheel's actuator can apply, N.
+    - ``max_brake_force_per_wheel_n``: Largest brake force one wheel's actuator can apply, N, in [1, 1e7] (a plausibility bound).
     - ``wheel_radius_m``: Tyre rolling radius, m.
     - ``steering_delay_s``: Steering setpoint transport delay T_d, s. Optional (default: the value of Vehicle.passenger_car()).
     - ``steering_time_constant_s``: Time constant of the first-order steering servo, s. Optional (default: the value of Vehicle.passenger_car()).
@@ -1571,7 +1571,7 @@ class Vehicle:
     @property
     def width_m(self) -> builtins.float:
         r"""
-        Body width (without mirrors), m.
+        Body width (without mirrors), m, in [0.3, 5] and at least `track_width_m`.
         """
     @property
     def front_overhang_m(self) -> builtins.float:
@@ -1581,7 +1581,7 @@ class Vehicle:
     @property
     def max_brake_force_per_wheel_n(self) -> builtins.float:
         r"""
-        Largest brake force one wheel's actuator can apply, N.
+        Largest brake force one wheel's actuator can apply, N, in [1, 1e7] (a plausibility bound).
         """
     @property
     def wheel_radius_m(self) -> builtins.float:

@@ -14,6 +14,16 @@ use serde::{Deserialize, Serialize};
 use crate::error::{check_non_negative, check_positive, check_range, AesError};
 use crate::math::GRAVITY_MPS2;
 
+/// Plausibility bound of [`Vehicle::max_brake_force_per_wheel_n`], N.
+///
+/// Far above any real actuator (a passenger car's wheel brake gives about
+/// 10 kN, a heavy truck's well under 100 kN) and above the largest tyre
+/// force any accepted vehicle can transmit (μ·m·g ≈ 1.2e6 N for the largest
+/// mass of 1e5 kg at μ = 1.2, all on one wheel), so it never caps a real
+/// car; it only keeps absurd values such as 1e300 N, whose torques and
+/// moments overflow, out of the core.
+pub const MAX_BRAKE_FORCE_PER_WHEEL_N: f64 = 1.0e7;
+
 /// Physical parameters of the ego vehicle.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -42,11 +52,13 @@ pub struct Vehicle {
     pub steering_ratio: f64,
     /// Body length (bumper to bumper), m.
     pub length_m: f64,
-    /// Body width (without mirrors), m.
+    /// Body width (without mirrors), m, in [0.3, 5] and at least
+    /// `track_width_m` (the wheels are inside the body).
     pub width_m: f64,
     /// Front overhang: front axle to front bumper, m.
     pub front_overhang_m: f64,
-    /// Largest brake force one wheel's actuator can apply, N.
+    /// Largest brake force one wheel's actuator can apply, N, in
+    /// [1, [`MAX_BRAKE_FORCE_PER_WHEEL_N`] = 1e7].
     pub max_brake_force_per_wheel_n: f64,
     /// Tyre rolling radius, m (brake torque = force × radius).
     pub wheel_radius_m: f64,
@@ -230,9 +242,12 @@ impl Vehicle {
         check_positive("length_m", self.length_m)?;
         check_range("width_m", self.width_m, 0.3, 5.0, "must be in [0.3, 5] m")?;
         check_non_negative("front_overhang_m", self.front_overhang_m)?;
-        check_positive(
+        check_range(
             "max_brake_force_per_wheel_n",
             self.max_brake_force_per_wheel_n,
+            1.0,
+            MAX_BRAKE_FORCE_PER_WHEEL_N,
+            "must be in [1, 1e7] N",
         )?;
         check_range(
             "wheel_radius_m",
@@ -278,6 +293,12 @@ impl Vehicle {
             2.0,
             "must be in [0.001, 2] s",
         )?;
+        if self.width_m < self.track_width_m {
+            return Err(AesError::Inconsistent {
+                field: "width_m",
+                expected: "must be >= track_width_m (the wheels are inside the body)",
+            });
+        }
         if self.rear_overhang_m() < 0.0 {
             return Err(AesError::Inconsistent {
                 field: "length_m",
@@ -489,6 +510,36 @@ mod tests {
             v.validate().unwrap_err().field(),
             "steering_natural_frequency_radps"
         );
+    }
+
+    #[test]
+    fn an_implausible_brake_force_is_refused_naming_the_field() {
+        for bad in [1.0e300, f64::MAX, 1.0001e7, 0.5, 0.0, -1.0, f64::INFINITY] {
+            let mut v = Vehicle::passenger_car();
+            v.max_brake_force_per_wheel_n = bad;
+            let err = v.validate().unwrap_err();
+            assert_eq!(err.field(), "max_brake_force_per_wheel_n", "{bad}");
+        }
+        for fine in [1.0, 8000.0, MAX_BRAKE_FORCE_PER_WHEEL_N] {
+            let mut v = Vehicle::passenger_car();
+            v.max_brake_force_per_wheel_n = fine;
+            v.validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn a_body_narrower_than_the_track_is_refused_naming_both_fields() {
+        let mut v = Vehicle::passenger_car();
+        v.width_m = 1.0;
+        let err = v.validate().unwrap_err();
+        assert_eq!(err.field(), "width_m");
+        let AesError::Inconsistent { expected, .. } = err else {
+            panic!("{err:?}");
+        };
+        assert!(expected.contains("track_width_m"), "{expected}");
+        // Equal is the limit and is accepted.
+        v.width_m = v.track_width_m;
+        v.validate().unwrap();
     }
 
     #[test]

@@ -54,7 +54,7 @@ py_record! {
     /// Raises `TypeError` for a missing or unknown keyword or a value that is
     /// not a real number (`bool` is refused), `InputError` for a field that is
     /// non-finite, out of range or inconsistent (e.g. `length_m` shorter than
-    /// wheelbase + front overhang).
+    /// wheelbase + front overhang, `width_m` narrower than `track_width_m`).
     #[pyclass(name = "Vehicle", module = "aes._core", frozen)]
     #[derive(Clone, PartialEq)]
     pub struct PyVehicle {
@@ -87,11 +87,11 @@ py_record! {
         steering_ratio: f64 = s.inner.steering_ratio => real;
         /// Body length (bumper to bumper), m.
         length_m: f64 = s.inner.length_m => real;
-        /// Body width (without mirrors), m.
+        /// Body width (without mirrors), m, in [0.3, 5] and at least `track_width_m`.
         width_m: f64 = s.inner.width_m => real;
         /// Front overhang: front axle to front bumper, m.
         front_overhang_m: f64 = s.inner.front_overhang_m => real;
-        /// Largest brake force one wheel's actuator can apply, N.
+        /// Largest brake force one wheel's actuator can apply, N, in [1, 1e7] (a plausibility bound).
         max_brake_force_per_wheel_n: f64 = s.inner.max_brake_force_per_wheel_n => real;
         /// Tyre rolling radius, m.
         wheel_radius_m: f64 = s.inner.wheel_radius_m => real;
