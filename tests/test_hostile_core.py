@@ -304,3 +304,11 @@ def test_scenario_files_share_the_vehicle_bounds(override, field):
     assert aes.Scenario.from_toml_str(text.replace(override, "width_m = 1.9")).vehicle.width_m == 1.9
     with pytest.raises(ValueError, match=rf"ego\.vehicle.*{field}"):
         aes.Scenario.from_toml_str(text)
+
+
+@pytest.mark.parametrize(("field", "value"), [("length_m", 1e300), ("length_m", 1e6), ("front_overhang_m", 1e300), ("front_overhang_m", 25.0)])
+def test_an_implausible_body_length_or_overhang_is_refused_naming_the_field(vehicle, field, value):
+    # A 1e6 m car used to be accepted, and then no path fitted, without a word.
+    with pytest.raises(ValueError, match=rf"^{field}: must be in") as info:
+        vehicle.replace(**{field: value})
+    assert info.value.field == field

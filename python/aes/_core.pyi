@@ -1497,9 +1497,9 @@ class Vehicle:
     - ``max_road_wheel_angle_rad``: Largest road-wheel steering angle δ_max the AES may command, rad.
     - ``max_road_wheel_rate_radps``: Largest road-wheel steering rate of the actuator, rad/s.
     - ``steering_ratio``: Steering-wheel angle per road-wheel angle, dimensionless.
-    - ``length_m``: Body length (bumper to bumper), m.
+    - ``length_m``: Body length (bumper to bumper), m, in (0, 100] and at least wheelbase + front overhang.
     - ``width_m``: Body width (without mirrors), m, in [0.3, 5] and at least `track_width_m`.
-    - ``front_overhang_m``: Front overhang: front axle to front bumper, m.
+    - ``front_overhang_m``: Front overhang: front axle to front bumper, m, in [0, 20].
     - ``max_brake_force_per_wheel_n``: Largest brake force one wheel's actuator can apply, N, in [1, 1e7] (a plausibility bound).
     - ``wheel_radius_m``: Tyre rolling radius, m.
     - ``steering_delay_s``: Steering setpoint transport delay T_d, s. Optional (default: the value of Vehicle.passenger_car()).
@@ -1566,7 +1566,7 @@ class Vehicle:
     @property
     def length_m(self) -> builtins.float:
         r"""
-        Body length (bumper to bumper), m.
+        Body length (bumper to bumper), m, in (0, 100] and at least wheelbase + front overhang.
         """
     @property
     def width_m(self) -> builtins.float:
@@ -1576,7 +1576,7 @@ class Vehicle:
     @property
     def front_overhang_m(self) -> builtins.float:
         r"""
-        Front overhang: front axle to front bumper, m.
+        Front overhang: front axle to front bumper, m, in [0, 20].
         """
     @property
     def max_brake_force_per_wheel_n(self) -> builtins.float:

@@ -11,7 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_non_negative, check_positive, check_range, AesError};
+use crate::error::{check_range, AesError};
 use crate::math::GRAVITY_MPS2;
 
 /// Plausibility bound of [`Vehicle::max_brake_force_per_wheel_n`], N.
@@ -50,12 +50,13 @@ pub struct Vehicle {
     pub max_road_wheel_rate_radps: f64,
     /// Steering-wheel angle per road-wheel angle, dimensionless.
     pub steering_ratio: f64,
-    /// Body length (bumper to bumper), m.
+    /// Body length (bumper to bumper), m, in (0, 100] and at least
+    /// wheelbase + `front_overhang_m`.
     pub length_m: f64,
     /// Body width (without mirrors), m, in [0.3, 5] and at least
     /// `track_width_m` (the wheels are inside the body).
     pub width_m: f64,
-    /// Front overhang: front axle to front bumper, m.
+    /// Front overhang: front axle to front bumper, m, in [0, 20].
     pub front_overhang_m: f64,
     /// Largest brake force one wheel's actuator can apply, N, in
     /// [1, [`MAX_BRAKE_FORCE_PER_WHEEL_N`] = 1e7].
@@ -239,9 +240,21 @@ impl Vehicle {
             100.0,
             "must be in [1, 100]",
         )?;
-        check_positive("length_m", self.length_m)?;
+        check_range(
+            "length_m",
+            self.length_m,
+            f64::MIN_POSITIVE,
+            100.0,
+            "must be in (0, 100] m",
+        )?;
         check_range("width_m", self.width_m, 0.3, 5.0, "must be in [0.3, 5] m")?;
-        check_non_negative("front_overhang_m", self.front_overhang_m)?;
+        check_range(
+            "front_overhang_m",
+            self.front_overhang_m,
+            0.0,
+            20.0,
+            "must be in [0, 20] m",
+        )?;
         check_range(
             "max_brake_force_per_wheel_n",
             self.max_brake_force_per_wheel_n,
@@ -525,6 +538,24 @@ mod tests {
             v.max_brake_force_per_wheel_n = fine;
             v.validate().unwrap();
         }
+    }
+
+    #[test]
+    fn an_implausible_length_or_overhang_is_refused_naming_the_field() {
+        for (name, set) in [
+            ("length_m", (|v, x| v.length_m = x) as fn(&mut Vehicle, f64)),
+            ("front_overhang_m", |v, x| v.front_overhang_m = x),
+        ] {
+            for bad in [1.0e300, 1.0e6, 100.5] {
+                let mut v = Vehicle::passenger_car();
+                set(&mut v, bad);
+                assert_eq!(v.validate().unwrap_err().field(), name, "{bad}");
+            }
+        }
+        let mut v = Vehicle::passenger_car();
+        v.length_m = 100.0;
+        v.front_overhang_m = 20.0;
+        v.validate().unwrap();
     }
 
     #[test]

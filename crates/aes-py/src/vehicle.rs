@@ -85,11 +85,11 @@ py_record! {
         max_road_wheel_rate_radps: f64 = s.inner.max_road_wheel_rate_radps => real;
         /// Steering-wheel angle per road-wheel angle, dimensionless.
         steering_ratio: f64 = s.inner.steering_ratio => real;
-        /// Body length (bumper to bumper), m.
+        /// Body length (bumper to bumper), m, in (0, 100] and at least wheelbase + front overhang.
         length_m: f64 = s.inner.length_m => real;
         /// Body width (without mirrors), m, in [0.3, 5] and at least `track_width_m`.
         width_m: f64 = s.inner.width_m => real;
-        /// Front overhang: front axle to front bumper, m.
+        /// Front overhang: front axle to front bumper, m, in [0, 20].
         front_overhang_m: f64 = s.inner.front_overhang_m => real;
         /// Largest brake force one wheel's actuator can apply, N, in [1, 1e7] (a plausibility bound).
         max_brake_force_per_wheel_n: f64 = s.inner.max_brake_force_per_wheel_n => real;
