@@ -22,15 +22,32 @@ ROOT = Path(__file__).resolve().parents[1]
 
 # ------------------------------------------------------------------ item 1
 
-LONG_RUN = r"""
-import re, sys, aes
-base = aes.Scenario.from_catalog("vru-no-threat").toml
-text = re.sub(r"(?m)^duration_s\s*=.*$", "duration_s = 600.0", base)
-scenario = aes.Scenario.from_toml_str(text)
+# A 600 s run that plans every cycle (a lead car in the ego lane keeps the
+# AES's threat gate open): tens of seconds, so an interrupt a few seconds in
+# always lands mid-run. (A scene without threat, or the AEB-only car, runs
+# 600 s in about a second: the interrupt could arrive after the run.)
+LONG_LEAD_TOML = """name = "long-lead"
+duration_s = 600.0
+[road]
+left_edge_m = 5.25
+right_edge_m = -1.75
+[ego]
+speed_mps = 15.0
+[[targets]]
+label = "lead"
+kind = "vehicle"
+s_m = 30.0
+d_m = 0.0
+speed_mps = 15.0
+"""
+
+LONG_RUN = f"""
+import sys, aes
+scenario = aes.Scenario.from_toml_str({LONG_LEAD_TOML!r})
 assert scenario.duration_s == 600.0
 print("ready", flush=True)
 try:
-    run = aes.run_scenario(scenario, controller="aeb")
+    run = aes.run_scenario(scenario, controller="aes")
 except KeyboardInterrupt:
     print("interrupted", flush=True)
     sys.exit(0)
@@ -60,9 +77,8 @@ def test_ctrl_c_stops_a_long_run_with_keyboard_interrupt():
 
 
 def test_ctrl_c_in_aes_simulate_exits_130(tmp_path):
-    base = aes.Scenario.from_catalog("vru-no-threat").toml
     path = tmp_path / "long.toml"
-    path.write_text(re.sub(r"(?m)^duration_s\s*=.*$", "duration_s = 600.0", base))
+    path.write_text(LONG_LEAD_TOML)
     script = Path(sys.executable).with_name("aes")
     if not script.exists():
         pytest.skip("the aes console script is not installed beside this interpreter")
