@@ -455,3 +455,65 @@ fn a_step_allocates_nothing() {
         "the measured step planned nothing"
     );
 }
+
+/// The braking branch in a bend: at 20 m/s on R 80 m (a_y = 5 m/s²) a
+/// static object 15 m ahead on the arc, the AES in braking-only mode (no
+/// evasion): it brakes with equal forces left and right (no yaw moment),
+/// each axle at the mean of its two wheels' limits, not at the inner
+/// wheel's lower limit (which braked a turning car about a third below
+/// what its axles carry, aes/emergency.rs).
+#[test]
+fn the_braking_branch_in_a_bend_uses_both_wheels_of_an_axle() {
+    let vehicle = Vehicle::passenger_car();
+    let mut config = AesConfig::standard(vehicle, Tuning::standard());
+    config.mode = ControlMode::Braking;
+    let mut aes = Aes::new(config).unwrap();
+    let (v, k) = (20.0, 1.0 / 80.0);
+    let ego = EgoState {
+        speed_mps: v,
+        yaw_rate_radps: v * k,
+        accel_y_mps2: v * v * k,
+        ..EgoState::default()
+    };
+    let drivable = aes_core::drivable::DrivableSpace::new(5.25, -1.75, 0.5, 80.0, k).unwrap();
+    let (x, y) = aes_core::road::from_road(
+        aes_core::road::RoadPoint {
+            s_m: 15.0,
+            d_m: 0.0,
+        },
+        k,
+    );
+    let mut targets = TargetSet::new();
+    targets
+        .push(Target::stationary(x, y, k * 15.0, 1.0, 1.6))
+        .unwrap();
+    let mut braked = None;
+    for i in 0..5 {
+        let out = aes.step(&StepInput::nominal(
+            f64::from(i) * 0.01,
+            ego,
+            &targets,
+            &drivable,
+        ));
+        if out.intervention == Intervention::Braking {
+            braked = Some(out);
+            break;
+        }
+    }
+    let out = braked.expect("never braked");
+    let [fl, fr, rl, rr] = out.brake_forces_n;
+    assert_eq!(fl, fr);
+    assert_eq!(rl, rr);
+    assert_eq!(out.yaw_moment_nm, 0.0);
+    let limits = aes_core::control::wheel_force_limits_n(&vehicle, 1.0, 0.0, v * v * k, true);
+    let [lfl, lfr, lrl, lrr] = limits;
+    // The inner (left) front wheel's limit is below the outer one's, and
+    // the front axle brakes beyond twice the lower one.
+    assert!(lfl < lfr - 500.0, "{limits:?}");
+    assert!(
+        fl + fr > 2.0 * lfl.min(lfr) + 500.0,
+        "{:?} {limits:?}",
+        out.brake_forces_n
+    );
+    assert!(fl + fr <= lfl + lfr + 1e-6 && rl + rr <= lrl + lrr + 1e-6);
+}

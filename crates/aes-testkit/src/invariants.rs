@@ -12,8 +12,10 @@
 //!
 //! - every command is finite; TTC and TTE are `+∞` or finite and ≥ 0;
 //! - brake forces are ≥ 0 and within the per-wheel limits μ·F_z (load
-//!   transfer from the measured accelerations), capped by the actuator; the
-//!   reported yaw moment is the moment of those forces;
+//!   transfer from the measured accelerations), capped by the actuator; in
+//!   the braking branch outside regulation, equal left and right, each axle
+//!   within the sum of its wheels' limits; the reported yaw moment is the
+//!   moment of those forces;
 //! - the AES steers only within ±`max_road_wheel_angle_rad`, and its command
 //!   stays within `max_road_wheel_rate_radps`·max(τ, Δt) of the measured angle
 //!   (the actuator then moves at most at its rate limit, see
@@ -154,11 +156,34 @@ pub fn check_step(
             input.ego.accel_y_mps2,
             !input.faults.brake_actuator_fault,
         );
-        for (i, (f, lim)) in out.brake_forces_n.iter().zip(limits).enumerate() {
-            if *f > lim * (1.0 + 1e-12) + 1e-9 {
+        let above = |f: f64, lim: f64| f > lim * (1.0 + 1e-12) + 1e-9;
+        if !regulating && out.intervention == Intervention::Braking {
+            // The braking branch: equal forces left and right (no yaw
+            // moment), each axle within the sum of its two wheels' limits
+            // (in a bend the inner wheel may be asked more than its own
+            // μ·F_z, the ABS holds it at its peak; aes/emergency.rs).
+            let [fl, fr, rl, rr] = out.brake_forces_n;
+            let [lfl, lfr, lrl, lrr] = limits;
+            if fl != fr || rl != rr {
                 return Err(format!(
-                    "brake_forces_n[{i}] = {f} N above its limit {lim} N"
+                    "braking branch with unequal forces left and right {:?}",
+                    out.brake_forces_n
                 ));
+            }
+            for (axle, sum, lim) in [("front", fl + fr, lfl + lfr), ("rear", rl + rr, lrl + lrr)] {
+                if above(sum, lim) {
+                    return Err(format!(
+                        "{axle} axle brake force {sum} N above its wheels' limits {lim} N"
+                    ));
+                }
+            }
+        } else {
+            for (i, (f, lim)) in out.brake_forces_n.iter().zip(limits).enumerate() {
+                if above(*f, lim) {
+                    return Err(format!(
+                        "brake_forces_n[{i}] = {f} N above its limit {lim} N"
+                    ));
+                }
             }
         }
     }

@@ -248,11 +248,20 @@ impl Aes {
         if decision.braking {
             let decel = decision.deceleration_mps2;
             out.deceleration_request_mps2 = decel;
-            // Both wheels of an axle at the lower of their limits: the
-            // braking branch never yaws the car (a turning car's lateral
-            // load transfer would otherwise clip the inner wheels only).
+            // Both wheels of an axle at the mean of their two limits: the
+            // braking branch never yaws the car (equal forces left and
+            // right). Not the lower of the two (before): in a bend the
+            // lateral load transfer clips the inner wheels, and at 4.6 m/s²
+            // of lateral acceleration the car braked about a third below
+            // what its axles carry and slowed less than the AEB-only car (a
+            // stopped car seen late at 100 km/h on R 167 m: impact 22.4
+            // m/s against 21.4 m/s). The inner wheel may be asked more than
+            // its own μ·F_z: the ABS holds it at its peak (as it does for
+            // the AEB, which asks m·a with no per-wheel cap), the outer one
+            // has the headroom. Each axle stays within the sum of its
+            // wheels' limits.
             let [fl, fr, rl, rr] = self.brake_limits(input, health);
-            let (front, rear) = (fl.min(fr), rl.min(rr));
+            let (front, rear) = (0.5 * (fl + fr), 0.5 * (rl + rr));
             out.brake_forces_n = allocate_deceleration_and_yaw_moment(
                 &self.config.vehicle,
                 &self.config.tuning,
