@@ -694,6 +694,16 @@ class Scenario:
         `curvature_per_m`, `friction_coefficient`.
         """
     @property
+    def driver(self) -> builtins.dict[builtins.str, typing.Any]:
+        r"""
+        The driver (`[driver]`, `docs/scenarios.md`): `mode`
+        (`"open_loop"`: a constant `steering_wheel_angle_rad` or the
+        `steering_wheel_profile` of `[time_s, angle_rad]` pairs;
+        `"lane_keeping"`: follows the lane at `lane_offset_m`, None for the
+        ego's initial offset, with the preview time `preview_time_s`). The
+        steady cornering start is `to_dict()["ego"]["start_cornering"]`.
+        """
+    @property
     def path(self) -> typing.Optional[builtins.str]:
         r"""
         The file the scenario was read from; None for a catalog scenario or

@@ -362,6 +362,34 @@ impl PyScenario {
         Ok(d)
     }
 
+    /// The driver (`[driver]`, `docs/scenarios.md`): `mode`
+    /// (`"open_loop"`: a constant `steering_wheel_angle_rad` or the
+    /// `steering_wheel_profile` of `[time_s, angle_rad]` pairs;
+    /// `"lane_keeping"`: follows the lane at `lane_offset_m`, None for the
+    /// ego's initial offset, with the preview time `preview_time_s`). The
+    /// steady cornering start is `to_dict()["ego"]["start_cornering"]`.
+    #[getter]
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, typing.Any]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
+    fn driver<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let driver = &self.inner.driver;
+        let d = PyDict::new(py);
+        let mode = match driver.mode {
+            aes_sim::scenario::DriverMode::OpenLoop => "open_loop",
+            aes_sim::scenario::DriverMode::LaneKeeping => "lane_keeping",
+        };
+        d.set_item("mode", mode)?;
+        d.set_item("steering_wheel_angle_rad", driver.steering_wheel_angle_rad)?;
+        let profile: Vec<(f64, f64)> = driver
+            .steering_wheel_profile
+            .iter()
+            .map(|[t, a]| (*t, *a))
+            .collect();
+        d.set_item("steering_wheel_profile", profile)?;
+        d.set_item("preview_time_s", driver.preview_time_s)?;
+        d.set_item("lane_offset_m", driver.lane_offset_m)?;
+        Ok(d)
+    }
+
     /// The file the scenario was read from; None for a catalog scenario or
     /// a string.
     #[getter]

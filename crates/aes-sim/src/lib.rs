@@ -40,6 +40,7 @@
 pub mod aes_adapter;
 pub mod catalog;
 pub mod controllers;
+pub mod driver;
 pub mod error;
 pub mod geometry;
 pub mod interface;

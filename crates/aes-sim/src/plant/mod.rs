@@ -293,6 +293,13 @@ impl PlantParams {
     }
 }
 
+/// Largest number of Newton steps of [`Plant::steady_cornering_state`].
+pub const TRIM_ITERATIONS: usize = 40;
+
+/// Residual (|v̇_y| in m/s², |ṙ| in rad/s²) below which the steady
+/// cornering state is taken as found.
+pub const TRIM_TOLERANCE: f64 = 1e-9;
+
 /// Drive torques are clamped to ±this, N·m (far above any car's wheel torque).
 pub const MAX_DRIVE_TORQUE_NM: f64 = 20_000.0;
 
@@ -400,6 +407,122 @@ impl Plant {
             applied_brake_torque_nm: [0.0; WHEELS],
             abs_cap_nm: [self.brake.max_torque_nm; WHEELS],
         }
+    }
+
+    /// Steady-state cornering at longitudinal speed `speed_mps` on a
+    /// circle of curvature `curvature_per_m` (left positive) from position
+    /// (X, Y) with the CoG's velocity along ψ (the body's heading is ψ − β,
+    /// β = atan(v_y/v_x) the side-slip angle): yaw rate r = v·κ, lateral acceleration v·r, wheels rolling
+    /// freely (ω_i·R = the wheel-frame speed of its contact point, κ_i = 0),
+    /// transient slip angles at their kinematic values, and the road-wheel
+    /// angle δ and side-slip velocity v_y that make v̇_y = ṙ = 0 in the
+    /// double-track model (Newton's method on (δ, v_y) from the linear
+    /// single-track steady state δ = κ·(l + K_us·v²), v_y = b·r − v·α_r,
+    /// α_r = m·v·r·a/(l·C_r); at most [`TRIM_ITERATIONS`] steps, finite-
+    /// difference Jacobian). The load transfer's filtered accelerations are
+    /// the steady ones. The speed is not held (no drive torque): the front
+    /// tyres' side force has a small rearward component, the car slows by
+    /// well under 0.1 m/s² on a passenger-car bend.
+    ///
+    /// # Errors
+    /// A message when there is no such state: the tyres cannot carry v²·κ,
+    /// or δ beyond the vehicle's road-wheel angle limit.
+    pub fn steady_cornering_state(
+        &self,
+        vehicle: &Vehicle,
+        speed_mps: f64,
+        pose: (f64, f64, f64),
+        curvature_per_m: f64,
+    ) -> Result<PlantState, String> {
+        let (x_m, y_m, yaw_rad) = pose;
+        let v = speed_mps;
+        let r = v * curvature_per_m;
+        let radius = self.wheel_radius_m;
+        let build = |delta: f64, vy: f64, ax: f64| -> DoubleTrackState {
+            let mut body = DoubleTrackState::straight(v, x_m, y_m, yaw_rad, radius);
+            body.vy_mps = vy;
+            body.yaw_rate_radps = r;
+            body.ay_filtered_mps2 = v * r;
+            body.ax_filtered_mps2 = ax;
+            let (sd, cd) = aes_core::math::sin_cos(delta);
+            for i in 0..WHEELS {
+                let (xi, yi) = self.model.wheel_position_m(i);
+                let (sd, cd) = if i < 2 { (sd, cd) } else { (0.0, 1.0) };
+                let vxw = cd * (v - r * yi) + sd * (vy + r * xi);
+                if let Some(w) = body.wheel_speed_radps.get_mut(i) {
+                    *w = vxw / radius;
+                }
+            }
+            let input = WheelInputs {
+                road_wheel_angle_rad: delta,
+                ..WheelInputs::default()
+            };
+            let (_, out) = self.model.evaluate(&body, &input);
+            body.slip_angle_rad = out.kinematic_slip_angle_rad;
+            body
+        };
+        let residual = |delta: f64, vy: f64, ax: f64| -> (f64, f64, f64) {
+            let body = build(delta, vy, ax);
+            let input = WheelInputs {
+                road_wheel_angle_rad: delta,
+                ..WheelInputs::default()
+            };
+            let (dx, out) = self.model.evaluate(&body, &input);
+            (dx.vy_mps, dx.yaw_rate_radps, out.longitudinal_accel_mps2)
+        };
+        let l = vehicle.wheelbase_m();
+        let a_y = v * r;
+        let mut delta = curvature_per_m * l + vehicle.understeer_gradient_rad_per_mps2() * a_y;
+        let alpha_r = vehicle.mass_kg * a_y * vehicle.cog_to_front_axle_m
+            / (l * vehicle.cornering_stiffness_rear_n_per_rad);
+        let mut vy = vehicle.cog_to_rear_axle_m * r - v * alpha_r;
+        let mut ax = 0.0;
+        let no_state = || {
+            format!(
+                "no steady cornering at {} m/s on curvature {} 1/m (lateral acceleration {} m/s^2): the tyres cannot carry it",
+                crate::error::display_number(v),
+                crate::error::display_number(curvature_per_m),
+                crate::error::display_number(a_y)
+            )
+        };
+        let (h_delta, h_vy) = (1e-7, 1e-7);
+        let mut converged = false;
+        for _ in 0..TRIM_ITERATIONS {
+            // The filtered a_x (load transfer) follows the state; the
+            // residual and its Jacobian are taken at the same a_x.
+            ax = residual(delta, vy, ax).2;
+            let (f1, f2, _) = residual(delta, vy, ax);
+            if !(f1.is_finite() && f2.is_finite()) {
+                return Err(no_state());
+            }
+            if f1.abs() < TRIM_TOLERANCE && f2.abs() < TRIM_TOLERANCE {
+                converged = true;
+                break;
+            }
+            let (g1, g2, _) = residual(delta + h_delta, vy, ax);
+            let (k1, k2, _) = residual(delta, vy + h_vy, ax);
+            let (j11, j21) = ((g1 - f1) / h_delta, (g2 - f2) / h_delta);
+            let (j12, j22) = ((k1 - f1) / h_vy, (k2 - f2) / h_vy);
+            let det = j11 * j22 - j12 * j21;
+            if !(det.abs() > 1e-12) || !det.is_finite() {
+                return Err(no_state());
+            }
+            let d_delta = (j22 * f1 - j12 * f2) / det;
+            let d_vy = (j11 * f2 - j21 * f1) / det;
+            // Damped: at most 0.05 rad and 1 m/s per step.
+            delta -= aes_core::math::clamp(d_delta, -0.05, 0.05);
+            vy -= aes_core::math::clamp(d_vy, -1.0, 1.0);
+        }
+        if !converged || !(delta.abs() <= vehicle.max_road_wheel_angle_rad) {
+            return Err(no_state());
+        }
+        let mut state = self.initial_state(v, x_m, y_m, yaw_rad);
+        state.body = build(delta, vy, ax);
+        // The CoG's velocity along ψ: the body yawed by −β = −atan(v_y/v_x).
+        state.body.yaw_rad = yaw_rad - aes_core::math::atan2(vy, v);
+        state.road_wheel_angle_rad = delta;
+        state.steering = SteeringState::at_rest(delta);
+        Ok(state)
     }
 
     /// One plant step of `dt_s` with `command` held (module docs).

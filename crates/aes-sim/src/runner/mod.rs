@@ -22,6 +22,7 @@ use aes_core::math::{to_f64, wrap_angle};
 use aes_core::road::{from_road, to_road, RoadPoint};
 
 use crate::controllers::AebBaseline;
+use crate::driver::LaneKeeper;
 use crate::error::SimError;
 pub use crate::interface::{
     ActuatorRequest, Controller, ControllerInput, EgoMeasurement, FnController, RoadGeometry,
@@ -30,7 +31,7 @@ use crate::perception::{Perception, Pose, WorldObstacle};
 use crate::plant::double_track::{DoubleTrackOutputs, WHEELS};
 use crate::plant::{Plant, PlantCommand, PlantState};
 use crate::results::{SimResult, Summary, TimeSeries};
-use crate::scenario::{Scenario, TargetKind};
+use crate::scenario::{DriverMode, Scenario, TargetKind};
 use crate::targets::{ego_gap_m, TargetMotion, TargetPose};
 pub use logging::{CycleRecord, TargetRecord, WheelRecord};
 pub use tracking::ego_body_obb;
@@ -61,6 +62,9 @@ pub struct Simulation {
     /// Their values by position (reused).
     row: Vec<f64>,
     tracker: Tracker,
+    /// The lane-keeping driver (`driver.mode = "lane_keeping"`); `None`:
+    /// the open-loop driver.
+    lane_keeper: Option<LaneKeeper>,
     last_request: ActuatorRequest,
     controller_name: String,
     finished: bool,
@@ -104,7 +108,31 @@ impl Simulation {
             k,
         );
         let yaw0 = k * scenario.ego.s_m + scenario.ego.heading_rad;
-        let state = plant.initial_state(scenario.ego.speed_mps, x0, y0, yaw0);
+        let state = if scenario.ego.start_cornering {
+            // Along the road at the CoG's offset d: curvature κ/(1 − κ·d)
+            // (validate keeps |κ·d| well below 1 on a road of |d| ≤ 100 m
+            // and |κ| ≤ 0.1 only when the offset is small; floored).
+            let metric = (1.0 - k * scenario.ego.lateral_offset_m).max(0.05);
+            plant
+                .steady_cornering_state(
+                    &scenario.ego.vehicle,
+                    scenario.ego.speed_mps,
+                    (x0, y0, yaw0),
+                    k / metric,
+                )
+                .map_err(|message| {
+                    SimError::scenario(&scenario.name, "ego.start_cornering", message)
+                })?
+        } else {
+            plant.initial_state(scenario.ego.speed_mps, x0, y0, yaw0)
+        };
+        let lane_keeper = (scenario.driver.mode == DriverMode::LaneKeeping).then(|| {
+            let mut keeper = LaneKeeper::new(scenario);
+            if scenario.ego.start_cornering {
+                keeper.start_at(&state.body, state.road_wheel_angle_rad);
+            }
+            keeper
+        });
         let steps_per_cycle = scenario.plant_steps_per_cycle();
         let dt_cycle_s = 1.0 / scenario.controller_rate_hz;
         let dt_plant_s = dt_cycle_s / to_f64(steps_per_cycle);
@@ -159,6 +187,7 @@ impl Simulation {
             record: CycleRecord::default(),
             row: Vec::new(),
             tracker: Tracker::new(scenario.targets.len()),
+            lane_keeper,
             last_request: ActuatorRequest::default(),
             controller_name: String::from("controller"),
             finished: cycles_total == 0,
@@ -253,9 +282,26 @@ impl Simulation {
         }
     }
 
-    fn driver_angles(&self, t_s: f64) -> (f64, f64) {
-        let sw = self.scenario.driver.steering_wheel_angle_at(t_s);
-        (sw, sw / self.scenario.ego.vehicle.steering_ratio)
+    /// The driver's (steering-wheel, road-wheel) angles at `t_s`, rad. The
+    /// lane-keeping driver's come from the state now; then, unless the AES
+    /// steered the cycle just run (it re-targets the lane the ego is in
+    /// instead), its trim advances by one cycle.
+    fn driver_angles(&mut self, t_s: f64) -> (f64, f64) {
+        let ratio = self.scenario.ego.vehicle.steering_ratio;
+        let Some(keeper) = self.lane_keeper.as_mut() else {
+            let sw = self.scenario.driver.steering_wheel_angle_at(t_s);
+            return (sw, sw / ratio);
+        };
+        let body = &self.state.body;
+        if self.last_request.road_wheel_angle_rad.is_some() {
+            let d = to_road(body.x_m, body.y_m, self.scenario.road.curvature_per_m).d_m;
+            keeper.follow_lane_at(d);
+        }
+        let rw = keeper.road_wheel_angle_rad(body);
+        if self.last_request.road_wheel_angle_rad.is_none() {
+            keeper.integrate(body, self.dt_cycle_s);
+        }
+        (rw * ratio, rw)
     }
 
     /// Perception and measurements at the current cycle.
@@ -274,11 +320,11 @@ impl Simulation {
             .perception
             .sense(&pose, &truth, &revealed, &self.obstacles);
         self.visible_now = frame.visible_now;
+        let (sw, rw) = self.driver_angles(t);
         let b = &self.state.body;
         let rp = self.ego_road();
         let road = &self.scenario.road;
         let metric = 1.0 - k * rp.d_m;
-        let (sw, rw) = self.driver_angles(t);
         self.input = ControllerInput {
             t_s: t,
             ego: EgoMeasurement {

@@ -41,7 +41,9 @@ pub use document::{toml_with_changes, toml_with_control_mode};
 pub use resolve::VEHICLE_PRESETS;
 use resolve::{resolve_tuning, resolve_vehicle};
 use sections::{yes, EgoFile};
-pub use sections::{Aeb, Change, Driver, Ego, Obstacle, Road, Sensor, TargetSpec, Trigger};
+pub use sections::{
+    Aeb, Change, Driver, DriverMode, Ego, Obstacle, Road, Sensor, TargetSpec, Trigger,
+};
 use words::default_control_mode;
 pub use words::{
     default_target_size_m, parse_target_kind, ControlMode, TargetKind, DEFAULT_CONTROL_MODE,
@@ -176,6 +178,7 @@ impl Scenario {
                 s_m: raw.ego.s_m,
                 lateral_offset_m: raw.ego.lateral_offset_m,
                 heading_rad: raw.ego.heading_rad,
+                start_cornering: raw.ego.start_cornering,
                 vehicle,
             },
             driver: raw.driver,
@@ -412,6 +415,7 @@ mod tests {
         let d = Driver {
             steering_wheel_angle_rad: 0.0,
             steering_wheel_profile: vec![[1.0, 0.0], [2.0, 1.0]],
+            ..Driver::default()
         };
         assert!((d.steering_wheel_angle_at(0.0)).abs() < 1e-12);
         assert!((d.steering_wheel_angle_at(1.5) - 0.5).abs() < 1e-12);

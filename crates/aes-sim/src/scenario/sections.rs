@@ -53,13 +53,17 @@ pub(super) struct EgoFile {
     #[serde(default)]
     pub(super) heading_rad: f64,
     #[serde(default)]
+    pub(super) start_cornering: bool,
+    #[serde(default)]
     pub(super) vehicle: Option<toml::Value>,
 }
 
 /// The ego vehicle at t = 0.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Ego {
-    /// Initial speed (straight ahead, v_y = r = 0), m/s.
+    /// Initial speed, m/s: straight ahead (v_y = r = 0), or, with
+    /// [`Self::start_cornering`], the longitudinal speed v_x of the steady
+    /// cornering state.
     pub speed_mps: f64,
     /// Initial arc length of the CoG along the road, m. Default 0.
     pub s_m: f64,
@@ -67,14 +71,32 @@ pub struct Ego {
     pub lateral_offset_m: f64,
     /// Initial heading relative to the road tangent, rad. Default 0.
     pub heading_rad: f64,
+    /// Start in steady-state cornering along the road at the CoG's offset d
+    /// (curvature κ/(1 − κ·d)): yaw rate r = v·κ/(1 − κ·d), the steady
+    /// road-wheel angle and side-slip velocity of the plant
+    /// (`Plant::steady_cornering_state`). Default false: driving straight.
+    pub start_cornering: bool,
     /// The vehicle (preset `"passenger_car"` by default, or a table: either
     /// every field of [`Vehicle`], or `preset = "..."` plus overrides).
     pub vehicle: Vehicle,
 }
 
+/// How the simulated driver steers (`driver.mode`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DriverMode {
+    /// A constant steering-wheel angle or a time profile (open loop).
+    #[default]
+    OpenLoop,
+    /// Follows a lane of the road (`crate::driver::LaneKeeper`).
+    LaneKeeping,
+}
+
 /// The driver: holds the steering wheel (road-wheel angle = steering-wheel
-/// angle / steering ratio) and does not brake.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// angle / steering ratio) and does not brake. Open loop (the default: a
+/// constant angle or a profile) or lane keeping (`mode = "lane_keeping"`,
+/// [`crate::driver::LaneKeeper`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Driver {
     /// Constant steering-wheel angle, rad (left positive). Default 0.
@@ -85,6 +107,29 @@ pub struct Driver {
     /// constant when given.
     #[serde(default, deserialize_with = "exact_pairs")]
     pub steering_wheel_profile: Vec<[f64; 2]>,
+    /// How the driver steers. Default open loop.
+    #[serde(default)]
+    pub mode: DriverMode,
+    /// Lane keeping: preview time T_p of the pure-pursuit point, s (the
+    /// point is max(5 m, v·T_p) ahead). Default 1.
+    #[serde(default = "default_preview_time")]
+    pub preview_time_s: f64,
+    /// Lane keeping: the lateral offset d the driver follows, m. Default:
+    /// the ego's initial offset (the lane it starts in).
+    #[serde(default)]
+    pub lane_offset_m: Option<f64>,
+}
+
+impl Default for Driver {
+    fn default() -> Self {
+        Self {
+            steering_wheel_angle_rad: 0.0,
+            steering_wheel_profile: Vec::new(),
+            mode: DriverMode::OpenLoop,
+            preview_time_s: default_preview_time(),
+            lane_offset_m: None,
+        }
+    }
 }
 
 impl Driver {
@@ -298,6 +343,9 @@ impl TargetSpec {
     }
 }
 
+fn default_preview_time() -> f64 {
+    1.0
+}
 fn default_lane_width() -> f64 {
     3.5
 }

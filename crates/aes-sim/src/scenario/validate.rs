@@ -6,6 +6,11 @@ use super::words::TargetKind;
 use super::{Scenario, Trigger};
 use crate::error::{display_number, SimError};
 
+/// Margin of the half-turn check beyond the ego's farthest arc length, m
+/// (the body's corners around the CoG). It was 100 m, which refused every
+/// run on a curve of |κ| ≥ 0.0283 1/m (R 35 m), however short.
+pub const HALF_TURN_MARGIN_M: f64 = 10.0;
+
 /// Range checker that names the file and the field.
 struct Check<'a> {
     file: &'a str,
@@ -98,8 +103,13 @@ impl Scenario {
             r.left_edge_m,
             "m (between the road edges)",
         )?;
-        let reach = aes_core::math::abs(r.curvature_per_m)
-            * (aes_core::math::abs(e.s_m) + e.speed_mps * self.duration_s + 100.0);
+        // The ego's road coordinates (to_road of its CoG and body corners)
+        // need |κ·s| < π over the run: from s_0 to at most s_0 + v·T, plus
+        // HALF_TURN_MARGIN_M for the body. (Targets and the lane keeper's
+        // preview point go from road to world coordinates, valid for any s.)
+        let end_s = e.s_m + e.speed_mps * self.duration_s;
+        let farthest = aes_core::math::abs(e.s_m).max(aes_core::math::abs(end_s));
+        let reach = aes_core::math::abs(r.curvature_per_m) * (farthest + HALF_TURN_MARGIN_M);
         if reach > 0.9 * core::f64::consts::PI {
             return Err(c.err(
                 "road.curvature_per_m",
@@ -139,6 +149,40 @@ impl Scenario {
                 return Err(c.err(&f, "times must be strictly increasing"));
             }
             previous = *t;
+        }
+        if self.driver.mode == super::DriverMode::LaneKeeping {
+            let d = &self.driver;
+            c.range("driver.preview_time_s", d.preview_time_s, 0.2, 5.0, "s")?;
+            if let Some(offset) = d.lane_offset_m {
+                c.range(
+                    "driver.lane_offset_m",
+                    offset,
+                    r.right_edge_m,
+                    r.left_edge_m,
+                    "m (between the road edges)",
+                )?;
+            }
+            if !d.steering_wheel_profile.is_empty() {
+                return Err(c.err(
+                    "driver.steering_wheel_profile",
+                    "is not used by the lane_keeping driver (remove it, or use mode = \"open_loop\")",
+                ));
+            }
+            if d.steering_wheel_angle_rad != 0.0 {
+                return Err(c.err(
+                    "driver.steering_wheel_angle_rad",
+                    "is not used by the lane_keeping driver (remove it, or use mode = \"open_loop\")",
+                ));
+            }
+            if self.controller_rate_hz < crate::driver::MIN_LANE_KEEPING_RATE_HZ {
+                return Err(c.err(
+                    "driver.mode",
+                    format!(
+                        "the lane_keeping driver steers at the controller cycle: it needs controller_rate_hz >= {}",
+                        display_number(crate::driver::MIN_LANE_KEEPING_RATE_HZ)
+                    ),
+                ));
+            }
         }
         // Sensor.
         let s = &self.sensor;
