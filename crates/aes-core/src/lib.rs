@@ -17,6 +17,7 @@
 //! | §IV-E Evasive trigger (TTC vs TTE)  | [`trigger`]       |
 //! | threat gating (no planning without a threat) | [`threat`] |
 //! | relevance before capacity (which targets a full set keeps) | [`relevance`] |
+//! | unseen space: phantom oncoming road users at the coverage edge | [`phantom`] |
 //! | §IV-F State control                 | [`state_machine`] |
 //! | §IV-G Motion control                | [`control`]       |
 //! | input conditioning (frames, plausibility, time) | [`conditioning`], [`geometry`] |
@@ -45,6 +46,7 @@ pub mod geometry;
 pub mod limits;
 pub mod math;
 pub mod path;
+pub mod phantom;
 pub mod planner;
 pub mod policy;
 pub mod ranking;
