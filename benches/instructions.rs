@@ -58,19 +58,19 @@ const BUDGETS: [Budget; 5] = [
     // samples, 8 targets (`aes_bench::scene(7, 8)`, the `workload` "step").
     Budget {
         name: "step",
-        measured: 3_079_395,
+        measured: 3_079_998,
         budget: 250_000,
     },
     // A cycle 0.5 s into a manoeuvre (`aes_bench::regulating_aes`).
     Budget {
         name: "regulation",
-        measured: 567_062,
+        measured: 567_191,
         budget: 60_000,
     },
     // Every capacity at its bound (`benches/worst_case.rs`'s planning cycle).
     Budget {
         name: "worst_case",
-        measured: 41_852_693,
+        measured: 41_854_123,
         budget: 1_500_000,
     },
     // Monitoring with targets in range but no threat
@@ -78,13 +78,13 @@ const BUDGETS: [Budget; 5] = [
     // a cycle the threat gate clears (3 907 466 before the gate).
     Budget {
         name: "standby",
-        measured: 8_333,
+        measured: 9_218,
         budget: 20_000,
     },
     // Standby: no target at all, free road.
     Budget {
         name: "standby_empty",
-        measured: 1_086,
+        measured: 1_092,
         budget: 20_000,
     },
 ];

@@ -339,8 +339,17 @@ pub struct Conditioning {
     pub plausibility: PlausibilityLimits,
     /// Largest regular time step between cycles, s.
     pub max_time_gap_s: f64,
-    /// Targets farther than this from the ego's CoG are left out, m.
+    /// Targets farther than this from the ego's CoG are left out, m,
+    /// unless they could close the distance within
+    /// [`Self::closing_horizon_s`].
     pub max_target_range_m: f64,
+    /// Horizon H of the range filter, s: a target farther than
+    /// `max_target_range_m` is kept while (v_ego + v_target)·H reaches it
+    /// (an oncoming car 150 m ahead at 25 m/s meets a 25 m/s ego within
+    /// 3 s: well inside an evasion and its post-manoeuvre horizon). The
+    /// step uses the relevance horizon, the TTC horizon plus the
+    /// post-manoeuvre horizon.
+    pub closing_horizon_s: f64,
 }
 
 impl Conditioning {
@@ -372,8 +381,12 @@ impl Conditioning {
             dropped_targets: 0,
         };
         if inputs_ok && out.perception_ok {
-            let (in_range, dropped) =
-                self.targets_in_frame(input.targets, road_from_vehicle, targets_in_road);
+            let (in_range, dropped) = self.targets_in_frame(
+                input.targets,
+                road_from_vehicle,
+                input.ego.speed_mps,
+                targets_in_road,
+            );
             out.targets_in_range = in_range;
             out.dropped_targets = dropped;
         } else {
@@ -385,7 +398,9 @@ impl Conditioning {
     /// Copies the targets of `from` (vehicle frame) into `out`, expressed in
     /// the frame F given by `frame_from_vehicle` (the vehicle's pose in F).
     /// Targets whose box lies wholly farther than `max_target_range_m` from
-    /// the CoG (centre distance less half the box diagonal) are left out; implausible
+    /// the CoG (centre distance less half the box diagonal) and farther
+    /// than the ego (at `ego_speed_mps`) and the target could close within
+    /// `closing_horizon_s` are left out; implausible
     /// and invalid ones too (counted in the second value, which starts at
     /// the targets `from` refused for capacity,
     /// [`TargetSet::refused_for_capacity`]: the caller's selection dropped
@@ -395,6 +410,7 @@ impl Conditioning {
         &self,
         from: &TargetSet,
         frame_from_vehicle: Pose2,
+        ego_speed_mps: f64,
         out: &mut TargetSet,
     ) -> (usize, usize) {
         out.clear();
@@ -407,9 +423,20 @@ impl Conditioning {
             }
             // In range when any part of its box may be: the centre's
             // distance less the box's half diagonal (a 4.5 m car 100 m
-            // ahead of a front-bumper sensor is 104 m from the CoG).
+            // ahead of a front-bumper sensor is 104 m from the CoG); or
+            // when the two could meet within the closing horizon (the
+            // speeds are validated finite and ≥ 0; a NaN product keeps
+            // the target, the plausibility check has passed it).
             let reach_m = 0.5 * hypot(t.length_m, t.width_m);
-            if !(hypot(t.x_m, t.y_m) - reach_m <= self.max_target_range_m) {
+            let range_m = {
+                let closing_m = (ego_speed_mps + t.speed_mps) * self.closing_horizon_s;
+                if closing_m > self.max_target_range_m {
+                    closing_m
+                } else {
+                    self.max_target_range_m
+                }
+            };
+            if !(hypot(t.x_m, t.y_m) - reach_m <= range_m) {
                 continue;
             }
             if push_in_frame(tracked, frame_from_vehicle, out).is_err() {

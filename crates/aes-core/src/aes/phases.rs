@@ -107,6 +107,7 @@ impl Aes {
                 let (_, dropped) = conditioning.targets_in_frame(
                     input.targets,
                     path_from_vehicle,
+                    input.ego.speed_mps,
                     &mut self.targets_in_path,
                 );
                 out.dropped_targets = Some(dropped);
