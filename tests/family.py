@@ -3,7 +3,9 @@
 stopped car, or a 1 m x 1.6 m object) or a pedestrian crossing from the
 right timed to be mid-lane on arrival, seen early (1.5 stopping distances
 plus 10 m, at most 95 m) or late (0.6 stopping distances, at least 12 m),
-on a straight road with a free lane to the left."""
+on a straight road with a free lane to the left: one-way by default (a
+same-direction lane; on a two-way road, `one_way=False`, the AES assumes an
+unseen oncoming car beyond the sensor range, `aes_core::phantom`)."""
 
 from __future__ import annotations
 
@@ -14,7 +16,8 @@ import aes
 G = 9.81
 
 #: An oncoming car in the lane to the left, 200 m ahead at 25 m/s: beyond a
-#: 100 m sensor range when a late evasion into that lane starts.
+#: 100 m sensor range when a late evasion into that lane starts (on a
+#: one-way road: a wrong-way driver nobody can expect).
 ONCOMING_TOML = f"""
 [[targets]]
 label = "oncoming"
@@ -33,6 +36,7 @@ def family_scenario(
     late: bool,
     extra_toml: str = "",
     sensor_toml: str = "",
+    one_way: bool = True,
 ) -> aes.Scenario:
     """`target` is "car", "object" or "pedestrian"; `extra_toml` is appended
     (more `[[targets]]`), `sensor_toml` goes into `[sensor]`."""
@@ -58,6 +62,7 @@ control_mode = "combined"
 left_edge_m = 5.25
 right_edge_m = -1.75
 friction_coefficient = {mu}
+one_way = {str(one_way).lower()}
 
 [ego]
 speed_mps = {v}

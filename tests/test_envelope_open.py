@@ -1,5 +1,6 @@
 """Known worse-than-AEB and loss-of-control points of the operating envelope
-that are still open (issue #12 item 4, issue #13 lanes with direction).
+that are still open (issue #12 item 4), and the one closed by the phantom
+oncoming road users (issue #13, lanes with direction).
 
 Each is a strict xfail: it fails the suite the day it starts to hold, so the
 marker is removed with the fix. The scenarios are the ones found by the
@@ -32,12 +33,15 @@ def test_an_evasion_near_the_friction_limit_stays_on_the_road() -> None:
     assert m["max_road_departure_m"] <= 0.1
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="#13 lanes with direction: the AES evades into a lane seen only to the 100 m sensor range; an oncoming "
-    "car beyond it breaks the evasion off and the AES hits the stopped car at 21.8 m/s, the AEB-only car at 16.5",
-)
 def test_an_oncoming_car_beyond_the_sensor_range_does_not_make_the_aes_worse_than_aeb() -> None:
-    m = aes.simulate(family_scenario(90.0, "car", 0.5, late=True, extra_toml=ONCOMING_TOML)).metrics()
+    # Was a strict xfail (#13 lanes with direction): the AES evaded into a
+    # lane seen only to the 100 m sensor range, the oncoming car beyond it
+    # broke the evasion off and the AES hit the stopped car at 21.8 m/s, the
+    # AEB-only car at 16.5. On a two-way road the lane now holds a phantom
+    # oncoming car at the coverage edge (docs/paper-notes.md row 32): the
+    # AES does not evade into it and brakes.
+    m = aes.simulate(
+        family_scenario(90.0, "car", 0.5, late=True, extra_toml=ONCOMING_TOML, one_way=False)
+    ).metrics()
     assert m["aeb_baseline_collision"]
     assert not m["collision"] or m["impact_speed_mps"] <= m["aeb_baseline_impact_speed_mps"] + 0.05

@@ -19,8 +19,10 @@ G = 9.81
 def test_a_broken_evasion_brakes_at_full_capability_while_a_collision_is_predicted() -> None:
     mu = 0.5
     # 90 km/h, a stopped car seen late in the ego lane; the lane to the left
-    # carries an oncoming car still beyond the 100 m sensor range when the
-    # AES evades into it: the path becomes infeasible once it is seen.
+    # of this one-way road carries a wrong-way driver still beyond the 100 m
+    # sensor range when the AES evades into it: the path becomes infeasible
+    # once it is seen. (On a two-way road the AES does not evade into that
+    # lane at all: it assumes an unseen oncoming car, tests/test_envelope_open.py.)
     result = aes.simulate(family_scenario(90.0, "car", mu, late=True, extra_toml=ONCOMING_TOML))
     s = result.series
     stabilising = s["status.aes.stabilising"] > 0.5

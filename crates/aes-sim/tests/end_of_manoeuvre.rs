@@ -29,8 +29,10 @@ const G: f64 = 9.806_65;
 const MAX_YAW_RATE_RADPS: f64 = 0.05;
 const MAX_SIDE_SLIP_RAD: f64 = 0.02;
 
-/// Two 3.5 m lanes (the ego centred in the right one, a free lane to its
-/// left), a stopped car in the ego lane that becomes visible `gap_m` ahead of
+/// Two 3.5 m lanes of a two-way road (the ego centred in the right one, a
+/// free lane to its left, seen to 400 m: the phantom oncoming car at the
+/// coverage edge, docs/paper-notes.md row 32, is ≥ 10 s away and the real
+/// oncoming car decides), a stopped car in the ego lane that becomes visible `gap_m` ahead of
 /// the ego's front bumper, optionally an oncoming car centred in the left
 /// lane at `oncoming_s_m` driving at the ego's speed.
 fn scenario(mu: f64, speed_mps: f64, gap_m: f64, oncoming_s_m: Option<f64>) -> Scenario {
@@ -39,7 +41,7 @@ fn scenario(mu: f64, speed_mps: f64, gap_m: f64, oncoming_s_m: Option<f64>) -> S
          [road]\nleft_edge_m = 5.25\nright_edge_m = -1.75\nlane_width_m = 3.5\n\
          friction_coefficient = {mu}\n\
          [ego]\nspeed_mps = {speed_mps}\ns_m = 0.0\nvehicle = \"passenger_car\"\n\
-         [sensor]\nrange_m = 150.0\n\
+         [sensor]\nrange_m = 400.0\n\
          [[targets]]\nlabel = \"obstacle\"\nkind = \"car\"\ns_m = {s}\nd_m = 0.0\n\
          hidden_until = {{ ego_gap_m = {gap_m} }}\n",
         s = speed_mps + gap_m + 10.0

@@ -44,7 +44,7 @@ fn scenario(
     let gap_m = 0.8 * speed_mps * speed_mps / (2.0 * 0.9 * mu * 9.81);
     let mut toml = format!(
         "name = \"traffic-beside\"\nduration_s = 5.0\ncontrol_mode = \"combined\"\n\
-         [road]\nleft_edge_m = 5.25\nright_edge_m = -1.75\nlane_width_m = 3.5\n\
+         [road]\nleft_edge_m = 5.25\nright_edge_m = -1.75\nlane_width_m = 3.5\none_way = true\n\
          friction_coefficient = {mu}\n\
          [ego]\nspeed_mps = {speed_mps}\ns_m = 0.0\nvehicle = \"passenger_car\"\n\
          [sensor]\nrear_side_range_m = {rear_side_range_m}\n\

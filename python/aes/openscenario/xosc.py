@@ -964,6 +964,10 @@ class _Importer:
                 "lane_width_m": lane_w,
                 "curvature_per_m": self.road.constant_curvature_per_m or 0.0,
                 "friction_coefficient": 1.2,
+                # OpenDRIVE, right-hand traffic: the left lanes (positive
+                # ids) run against the reference line, which is the centre
+                # line between the two directions.
+                "centre_line_m": 0.0,
             },
             "ego": {"speed_mps": ego.speed, "s_m": ego_cog_s, "lateral_offset_m": ego.t, "heading_rad": 0.0, "vehicle": vehicle},
         }

@@ -39,6 +39,24 @@ pub struct Road {
     /// Default 1.0.
     #[serde(default = "default_friction")]
     pub friction_coefficient: f64,
+    /// The road carries traffic in one direction only: no lane may carry
+    /// oncoming traffic (no phantom oncoming road users,
+    /// `aes_core::phantom`). Default false: a two-way road.
+    #[serde(default)]
+    pub one_way: bool,
+    /// Offset d of the centre line between the two directions of travel, m
+    /// (right-hand traffic: every lane whose centre lies left of it may
+    /// carry oncoming traffic; the oncoming lanes, `lane_width_m` wide,
+    /// start at it). Default: the left edge of the lane the ego starts in
+    /// (its initial offset + half a lane width). Ignored on a one-way road.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centre_line_m: Option<f64>,
+    /// Speed bound of oncoming road users nobody has seen yet, m/s: the
+    /// phantom at the far edge of the sensor coverage of each oncoming lane
+    /// drives towards the ego at this speed. Default: the ego's initial
+    /// speed, at least 50 km/h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oncoming_speed_mps: Option<f64>,
 }
 
 /// The ego vehicle at t = 0 (file form; `vehicle` is resolved later).

@@ -78,6 +78,12 @@ impl Scenario {
         }
         c.range("road.lane_width_m", r.lane_width_m, 1.0, 10.0, "m")?;
         c.range("road.curvature_per_m", r.curvature_per_m, -0.1, 0.1, "1/m")?;
+        if let Some(x) = r.centre_line_m {
+            c.range("road.centre_line_m", x, -100.0, 100.0, "m")?;
+        }
+        if let Some(v) = r.oncoming_speed_mps {
+            c.range("road.oncoming_speed_mps", v, 0.0, 70.0, "m/s")?;
+        }
         // The core's range: a μ the AES refuses would keep it off every cycle.
         c.range(
             "road.friction_coefficient",
