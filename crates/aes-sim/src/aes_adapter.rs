@@ -57,7 +57,7 @@
 
 use std::borrow::Cow;
 
-use aes_core::aes::{Aes, AesConfig, EgoState, Faults, StepInput, StepOutput};
+use aes_core::aes::{Aes, EgoState, Faults, StepInput, StepOutput};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M, REAR_EXTENT_M};
 use aes_core::math::{abs, atan2, hypot, sin_cos};
 use aes_core::policy::Intervention;
@@ -215,17 +215,14 @@ pub struct AesController {
 }
 
 impl AesController {
-    /// The AES configured from the scenario: its vehicle, tuning, control
-    /// mode and controller cycle.
+    /// The AES configured from the scenario ([`Scenario::aes_config`]).
     ///
     /// # Errors
     /// [`SimError::Config`] when `Aes::new` refuses the configuration (the
     /// field it names).
     pub fn new(scenario: &Scenario) -> Result<Self, SimError> {
-        let mut config = AesConfig::standard(scenario.ego.vehicle, scenario.tuning.clone());
-        config.mode = scenario.control_mode;
-        config.cycle_dt_s = 1.0 / scenario.controller_rate_hz;
-        let aes = Aes::new(config).map_err(|e| SimError::config(e.field(), e.to_string()))?;
+        let aes = Aes::new(scenario.aes_config())
+            .map_err(|e| SimError::config(e.field(), e.to_string()))?;
         let sensor = &scenario.sensor;
         let floor = |x: f64| {
             if x > MIN_TRACKER_NOISE {

@@ -1,5 +1,7 @@
 //! Scenario files (TOML): road, ego, driver, sensor, plant, targets, static
-//! obstacles, control mode and timing. `docs/scenarios.md` documents every
+//! obstacles, control mode and timing, and every other section of the AES's
+//! configuration ([`aes_core::aes::AesConfig`]: `[state_machine]`,
+//! `[plausibility]`, `[time_gap]`, `threat_gating`; [`Scenario::aes_config`]). `docs/scenarios.md` documents every
 //! field with its unit and default.
 //!
 //! Parsing is strict: unknown fields are refused (`deny_unknown_fields`),
@@ -19,9 +21,11 @@
 //! | `words.rs`      | control modes and target kinds: the core's words, the deprecated aliases |
 //! | `sections.rs`   | the file's sections (road, ego, driver, sensor, AEB, obstacles, targets) and their defaults |
 //! | `resolve.rs`    | vehicle presets and overrides, `[tuning]` overrides   |
+//! | `aes_sections.rs` | the AES configuration of a scenario ([`Scenario::aes_config`]) and its checks |
 //! | `validate.rs`   | the range and consistency checks ([`Scenario::validate`]) |
 //! | `document.rs`   | edits of the TOML text that keep its comments         |
 
+mod aes_sections;
 mod document;
 mod resolve;
 mod sections;
@@ -30,6 +34,8 @@ mod words;
 
 use std::path::Path;
 
+use aes_core::conditioning::{PlausibilityLimits, TimeGapPolicy};
+use aes_core::state_machine::StateMachineTiming;
 use aes_core::Tuning;
 use serde::{Deserialize, Serialize};
 
@@ -64,6 +70,8 @@ struct ScenarioFile {
     plant_rate_hz: f64,
     #[serde(default = "yes")]
     stop_on_collision: bool,
+    #[serde(default = "yes")]
+    threat_gating: bool,
     road: Road,
     ego: EgoFile,
     #[serde(default)]
@@ -76,6 +84,12 @@ struct ScenarioFile {
     aeb: Aeb,
     #[serde(default)]
     tuning: Option<toml::Table>,
+    #[serde(default)]
+    state_machine: StateMachineTiming,
+    #[serde(default)]
+    plausibility: PlausibilityLimits,
+    #[serde(default)]
+    time_gap: TimeGapPolicy,
     #[serde(default)]
     obstacles: Vec<Obstacle>,
     #[serde(default)]
@@ -101,6 +115,9 @@ pub struct Scenario {
     /// End the run at the first contact (no crash dynamics are modelled).
     /// Default true.
     pub stop_on_collision: bool,
+    /// Threat gating of the AES ([`aes_core::threat`]): skip planning in
+    /// cycles without a threat, with the same decisions. Default true.
+    pub threat_gating: bool,
     /// The road.
     pub road: Road,
     /// The ego vehicle.
@@ -117,6 +134,15 @@ pub struct Scenario {
     pub aeb: Aeb,
     /// The AES calibration ([`Tuning::standard`] plus the file's `[tuning]`).
     pub tuning: Tuning,
+    /// Timers of the AES's state machine (`[state_machine]`; default
+    /// [`StateMachineTiming::standard`]).
+    pub state_machine: StateMachineTiming,
+    /// When the AES treats a target as a perception fault
+    /// (`[plausibility]`; default [`PlausibilityLimits::standard`]).
+    pub plausibility: PlausibilityLimits,
+    /// When a cycle time is a jump (`[time_gap]`; default
+    /// [`TimeGapPolicy::standard`]).
+    pub time_gap: TimeGapPolicy,
     /// Static obstacles.
     pub obstacles: Vec<Obstacle>,
     /// Targets.
@@ -170,6 +196,7 @@ impl Scenario {
             controller_rate_hz: raw.controller_rate_hz,
             plant_rate_hz: raw.plant_rate_hz,
             stop_on_collision: raw.stop_on_collision,
+            threat_gating: raw.threat_gating,
             road: raw.road,
             ego: Ego {
                 speed_mps: raw.ego.speed_mps,
@@ -183,6 +210,9 @@ impl Scenario {
             plant,
             aeb: raw.aeb,
             tuning,
+            state_machine: raw.state_machine,
+            plausibility: raw.plausibility,
+            time_gap: raw.time_gap,
             obstacles,
             targets,
         };

@@ -201,6 +201,8 @@ impl Scenario {
             5.0,
             "m",
         )?;
+        // The AES's own sections.
+        self.validate_aes_sections(file)?;
         // Obstacles.
         for (i, o) in self.obstacles.iter().enumerate() {
             let p = format!("obstacles[{i}]");
