@@ -411,3 +411,124 @@ def test_tuning_accepts_numpy_arrays_and_refuses_endless_iterables(tuning):
         tuning.replace(lateral_accel_threshold=((v, 5.0) for v in itertools.count()))
     with pytest.raises(aes.InputError, match=r"^controller_poles_per_s:"):
         tuning.replace(controller_poles_per_s=itertools.count(-5))
+
+
+# --------------------------------------------- the other sections of Aes
+
+SECTIONS = {
+    "state_machine": (aes.StateMachineTiming, {"abort_hold_s": 1.0, "perception_loss_tolerance_s": 0.3}),
+    "plausibility": (
+        aes.PlausibilityLimits,
+        {
+            "max_target_speed_mps": 100.0,
+            "max_target_yaw_rate_radps": 10.0,
+            "max_target_accel_mps2": 50.0,
+            "max_target_size_m": 500.0,
+            "max_trajectory_extent": 1e4,
+            "max_heading_rad": 1e6,
+        },
+    ),
+    "time_gap": (aes.TimeGapPolicy, {"max_time_gap_cycles": 10.0}),
+}
+
+
+@pytest.mark.parametrize("name", list(SECTIONS))
+def test_a_section_defaults_to_the_standard_values_and_round_trips(name):
+    cls, standard = SECTIONS[name]
+    assert cls().to_dict() == standard
+    assert cls() == cls.standard() and hash(cls()) == hash(cls.standard())
+    field = next(iter(standard))
+    changed = cls().replace(**{field: standard[field] / 2})
+    assert getattr(changed, field) == standard[field] / 2 and changed != cls()
+    assert cls(**changed.to_dict()) == changed
+    assert pickle.loads(pickle.dumps(changed)) == changed
+    assert eval(repr(changed), {cls.__name__: cls}) == changed  # noqa: S307
+    assert "Some(" not in repr(changed)
+
+
+@pytest.mark.parametrize(
+    ("cls", "field", "value", "exc"),
+    [
+        (aes.StateMachineTiming, "abort_hold_s", -1.0, aes.InputError),
+        (aes.StateMachineTiming, "perception_loss_tolerance_s", 61.0, aes.InputError),
+        (aes.StateMachineTiming, "abort_hold_s", math.nan, aes.InputError),
+        (aes.StateMachineTiming, "abort_hold_s", "1 s", TypeError),
+        (aes.PlausibilityLimits, "max_target_speed_mps", 150.0, aes.InputError),
+        (aes.PlausibilityLimits, "max_target_size_m", 0.0, aes.InputError),
+        (aes.PlausibilityLimits, "max_heading_rad", True, TypeError),
+        (aes.TimeGapPolicy, "max_time_gap_cycles", 0.5, aes.InputError),
+        (aes.TimeGapPolicy, "max_time_gap_cycles", None, TypeError),
+    ],
+)
+def test_a_bad_section_field_is_named(cls, field, value, exc):
+    with pytest.raises(exc, match=f"^{field}") as info:
+        cls(**{field: value})
+    if exc is aes.InputError:
+        assert info.value.field == field
+
+
+def test_an_unknown_section_keyword_is_a_type_error():
+    with pytest.raises(TypeError, match="abort_hold"):
+        aes.StateMachineTiming(abort_hold=1.0)
+
+
+def test_aes_takes_every_section_as_an_object_or_a_dict(vehicle, tuning):
+    default = aes.Aes(vehicle, tuning)
+    assert default.state_machine == aes.StateMachineTiming.standard()
+    assert default.plausibility == aes.PlausibilityLimits.standard()
+    assert default.time_gap == aes.TimeGapPolicy.standard()
+    assert default.threat_gating is True
+    timing = aes.StateMachineTiming(abort_hold_s=2.0)
+    limits = aes.PlausibilityLimits(max_target_speed_mps=60.0)
+    for sm, pl, tg in [
+        (timing, limits, aes.TimeGapPolicy(max_time_gap_cycles=3)),
+        ({"abort_hold_s": 2.0}, {"max_target_speed_mps": 60}, {"max_time_gap_cycles": 3.0}),
+    ]:
+        system = aes.Aes(vehicle, tuning, state_machine=sm, plausibility=pl, time_gap=tg, threat_gating=False)
+        assert system.state_machine == timing
+        assert system.plausibility == limits
+        assert system.time_gap.max_time_gap_cycles == 3.0
+        assert system.threat_gating is False
+    # None is the standard section.
+    assert aes.Aes(vehicle, tuning, state_machine=None).state_machine == timing.standard()
+
+
+def test_aes_section_arguments_of_the_wrong_kind_are_named(vehicle, tuning):
+    for name in ("state_machine", "plausibility", "time_gap"):
+        with pytest.raises(TypeError, match=f"^{name}"):
+            aes.Aes(vehicle, tuning, **{name: 1.0})
+    with pytest.raises(TypeError, match="^state_machine"):
+        aes.Aes(vehicle, tuning, state_machine=aes.TimeGapPolicy())
+    with pytest.raises(TypeError, match="^threat_gating"):
+        aes.Aes(vehicle, tuning, threat_gating=1)
+    with pytest.raises(aes.InputError, match="^abort_hold_s") as info:
+        aes.Aes(vehicle, tuning, state_machine={"abort_hold_s": -1.0})
+    assert info.value.field == "abort_hold_s"
+    with pytest.raises(TypeError, match="abort_hld_s"):
+        aes.Aes(vehicle, tuning, state_machine={"abort_hld_s": 1.0})
+
+
+def test_a_scenario_sets_the_sections_and_reports_them():
+    base = aes.Scenario.from_catalog("vru-crossing")
+    assert base.state_machine == aes.StateMachineTiming.standard()
+    assert base.plausibility == aes.PlausibilityLimits.standard()
+    assert base.time_gap == aes.TimeGapPolicy.standard()
+    assert base.threat_gating is True
+    s = base.replace(
+        {
+            "state_machine.abort_hold_s": 2.0,
+            "plausibility.max_target_size_m": 50.0,
+            "time_gap.max_time_gap_cycles": 4,
+            "threat_gating": False,
+        }
+    )
+    assert s.state_machine.abort_hold_s == 2.0
+    assert s.plausibility == aes.PlausibilityLimits(max_target_size_m=50.0)
+    assert s.time_gap.max_time_gap_cycles == 4.0
+    assert s.threat_gating is False
+    assert aes.Scenario.from_toml_str(s.toml).state_machine == s.state_machine
+    d = s.to_dict()
+    assert d["state_machine"]["abort_hold_s"] == 2.0 and d["threat_gating"] is False
+    with pytest.raises(aes.InputError) as info:
+        base.replace({"state_machine.abort_hold_s": -1.0})
+    assert info.value.field == "state_machine.abort_hold_s"

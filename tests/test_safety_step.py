@@ -60,9 +60,9 @@ def as_float(x) -> float:
 class Loop:
     """Ego at 20 m/s (12 m/s in the braking mode), a pedestrian 45 m ahead."""
 
-    def __init__(self, mode: str) -> None:
+    def __init__(self, mode: str, **config) -> None:
         self.mode = mode
-        self.system = aes.Aes(VEHICLE, TUNING, mode=mode)
+        self.system = aes.Aes(VEHICLE, TUNING, mode=mode, **config)
         self.x = self.y = self.psi = self.r = self.ax = 0.0
         self.v = 12.0 if mode == "braking" else 20.0
         self.delta = 0.0
@@ -253,8 +253,8 @@ def test_the_unpoked_loop_evades_in_every_mode():
         assert "warning" in states and "in_regulation" in states, mode
 
 
-def regulating_loop(mode: str = "combined", extra: int = 5) -> Loop:
-    loop = Loop(mode)
+def regulating_loop(mode: str = "combined", extra: int = 5, **config) -> Loop:
+    loop = Loop(mode, **config)
     for _ in range(400):
         if loop.step(loop.nominal()).state == "in_regulation":
             break
@@ -273,6 +273,61 @@ def test_a_repeated_timestamp_is_bridged_like_a_perception_loss_then_aborts():
         reasons.append(loop.step(kw).reason)
     assert reasons[:30] == ["perception_lost_continuing"] * 30
     assert reasons[30] == "perception_failure" and loop.outputs[-1].state == "aborted"
+
+
+def test_a_shorter_perception_loss_tolerance_aborts_sooner():
+    # perception_loss_tolerance_s = 0.1 s: 10 cycles bridged instead of 30.
+    loop = regulating_loop(state_machine=aes.StateMachineTiming(perception_loss_tolerance_s=0.1))
+    reasons = []
+    for _ in range(11):
+        kw = loop.nominal()
+        kw["perception_ok"] = False
+        reasons.append(loop.step(kw).reason)
+    assert reasons == ["perception_lost_continuing"] * 10 + ["perception_failure"]
+
+
+def aborted_cycles(**config) -> int:
+    """Cycles shown as aborted after a perception failure aborts a manoeuvre."""
+    loop = regulating_loop(state_machine={"perception_loss_tolerance_s": 0.0, **config})
+    kw = loop.nominal()
+    kw["perception_ok"] = False
+    assert loop.step(kw).reason == "perception_failure"
+    count = 1
+    while loop.step(loop.nominal()).state == "aborted":
+        count += 1
+        assert count < 1000
+    return count
+
+
+def test_the_abort_hold_sets_how_long_aborted_is_shown():
+    assert aborted_cycles() == 100  # the standard 1 s at 100 Hz
+    assert aborted_cycles(abort_hold_s=0.25) == 25
+    assert aborted_cycles(abort_hold_s=0.0) == 1  # at least one cycle is shown
+
+
+def test_a_wider_time_gap_policy_accepts_a_gap_the_standard_one_calls_a_jump():
+    for cycles, issue, state in [(None, "jump", "aborted"), (60, None, "in_regulation")]:
+        policy = None if cycles is None else aes.TimeGapPolicy(max_time_gap_cycles=cycles)
+        loop = regulating_loop(time_gap=policy)
+        kw = loop.nominal()
+        kw["time_s"] += 0.5  # 50 cycles ahead
+        out = loop.step(kw)
+        assert (out.time_issue, out.state) == (issue, state), cycles
+
+
+def test_without_threat_gating_the_aes_plans_in_cycles_without_a_threat():
+    planned = {}
+    for gating in (True, False):
+        loop = Loop("combined", threat_gating=gating)
+        assert loop.system.threat_gating is gating
+        loop.walker = (40.0, 8.0)  # standing beside the road: no threat
+        total = 0
+        for _ in range(50):
+            out = loop.step(loop.nominal())
+            assert out.intervention == "none" and out.state in ("standby", "monitoring")
+            total += out.paths_planned
+        planned[gating] = total
+    assert planned[True] == 0 and planned[False] > 0, planned
 
 
 def test_a_time_jump_aborts_the_manoeuvre_as_a_malfunction():

@@ -113,7 +113,7 @@ def test_stub_docstrings_are_the_runtime_docstrings():
 
 
 def test_record_keywords_are_documented_in_the_class_docstring():
-    for cls in (aes.Vehicle, aes.Tuning):
+    for cls in (aes.Vehicle, aes.Tuning, aes.StateMachineTiming, aes.PlausibilityLimits, aes.TimeGapPolicy):
         doc = cls.__doc__ or ""
         for name in (cls.passenger_car() if cls is aes.Vehicle else cls.standard()).to_dict():
             assert f"- ``{name}``:" in doc, (cls.__name__, name)
@@ -131,7 +131,16 @@ def _stub_methods() -> dict[str, dict[str, object]]:
     return classes
 
 
-@pytest.mark.parametrize(("cls", "instance"), [("Vehicle", aes.Vehicle.passenger_car()), ("Tuning", aes.Tuning.standard())])
+@pytest.mark.parametrize(
+    ("cls", "instance"),
+    [
+        ("Vehicle", aes.Vehicle.passenger_car()),
+        ("Tuning", aes.Tuning.standard()),
+        ("StateMachineTiming", aes.StateMachineTiming.standard()),
+        ("PlausibilityLimits", aes.PlausibilityLimits.standard()),
+        ("TimeGapPolicy", aes.TimeGapPolicy.standard()),
+    ],
+)
 def test_stub_keywords_are_the_runtime_fields(cls, instance):
     """stubtest cannot see the keywords of `__new__(**fields)`: check them here."""
     methods = _stub_methods()[cls]
@@ -141,11 +150,12 @@ def test_stub_keywords_are_the_runtime_fields(cls, instance):
         assert names == fields, method
 
 
-def test_stub_defaults_of_tuning_are_the_standard_calibration():
+@pytest.mark.parametrize("cls", ["Tuning", "StateMachineTiming", "PlausibilityLimits", "TimeGapPolicy"])
+def test_stub_defaults_of_tuning_are_the_standard_calibration(cls):
     import ast
 
-    new = _stub_methods()["Tuning"]["__new__"]
-    standard = aes.Tuning.standard().to_dict()
+    new = _stub_methods()[cls]["__new__"]
+    standard = getattr(aes, cls).standard().to_dict()
     for arg, default in zip(new.args.kwonlyargs, new.args.kw_defaults):  # type: ignore[attr-defined]
         value = ast.literal_eval(default)
         assert value == standard[arg.arg], arg.arg

@@ -20,8 +20,15 @@ queries :func:`obb_intersects` and :func:`obb_distance`),
 real-time pipeline per cycle: :class:`Aes` (``Aes.step`` with an
 :class:`EgoState`, returning a :class:`StepOutput`).
 
-Configuration and input objects (:class:`Vehicle`, :class:`Tuning`,
-:class:`Target`, :class:`DrivableSpace`, :class:`EgoState`) are immutable and
+The AES's configuration is one set of sections: :class:`Vehicle`,
+:class:`Tuning`, and the keyword arguments of :class:`Aes` (``mode``,
+``cycle_dt_s``, ``state_machine=``:class:`StateMachineTiming`,
+``plausibility=``:class:`PlausibilityLimits`, ``time_gap=``:class:`TimeGapPolicy`,
+``threat_gating``); a scenario file sets the same sections
+(``docs/scenarios.md``).
+
+Configuration and input objects (:class:`Vehicle`, :class:`Tuning`, the
+sections, :class:`Target`, :class:`DrivableSpace`, :class:`EgoState`) are immutable and
 validated once, when built (an ``EgoState`` is checked by ``Aes.step``, which
 reports rather than raises); ``replace(**changes)`` returns a validated copy.
 Refused inputs raise :class:`InputError` (a ``ValueError`` whose message starts
@@ -39,10 +46,13 @@ from aes._core import (
     Path,
     PathEvaluation,
     PathSamples,
+    PlausibilityLimits,
     ScenarioCapability,
     StageCounts,
+    StateMachineTiming,
     StepOutput,
     Target,
+    TimeGapPolicy,
     Tuning,
     Vehicle,
     __version__,
@@ -91,10 +101,13 @@ __all__ = [
     "Path",
     "PathEvaluation",
     "PathSamples",
+    "PlausibilityLimits",
     "ScenarioCapability",
     "StageCounts",
+    "StateMachineTiming",
     "StepOutput",
     "Target",
+    "TimeGapPolicy",
     "Tuning",
     "Vehicle",
     "__version__",

@@ -26,12 +26,15 @@ __all__ = [
     "Path",
     "PathEvaluation",
     "PathSamples",
+    "PlausibilityLimits",
     "Scenario",
     "ScenarioCapability",
     "SimulationRun",
     "StageCounts",
+    "StateMachineTiming",
     "StepOutput",
     "Target",
+    "TimeGapPolicy",
     "Tuning",
     "Vehicle",
     "__version__",
@@ -65,11 +68,28 @@ class Aes:
     ``RuntimeError`` rather than racing.
     
     Args:
+        vehicle: the car.
+        tuning: the calibration.
         mode: the actuation of the manoeuvre.
         cycle_dt_s: period of :meth:`step`, in [0.001, 1] s.
+        state_machine: timers of the state machine
+            (:class:`StateMachineTiming` or a dict of its fields; None: the
+            standard timing).
+        plausibility: when a target is a perception fault
+            (:class:`PlausibilityLimits` or a dict; None: the standard
+            limits).
+        time_gap: when a cycle time is a jump (:class:`TimeGapPolicy` or a
+            dict; None: the standard policy).
+        threat_gating: skip planning in cycles without a threat, with the
+            same decisions (the real-time default); False plans every cycle.
+    
+    These are the sections of the core's one configuration
+    (``aes_core::aes::AesConfig``), validated together once, here; the
+    scenario file sets the same sections (``docs/scenarios.md``).
     
     Raises:
-        InputError: an invalid ``cycle_dt_s`` or ``mode``.
+        InputError: an invalid ``cycle_dt_s`` or ``mode``, or a section's
+            field (the message names it).
         TypeError: an argument of the wrong type.
     """
     @property
@@ -103,17 +123,40 @@ class Aes:
         The tuning.
         """
     @property
+    def state_machine(self) -> StateMachineTiming:
+        r"""
+        The timers of the state machine.
+        """
+    @property
+    def plausibility(self) -> PlausibilityLimits:
+        r"""
+        The plausibility limits of targets.
+        """
+    @property
+    def time_gap(self) -> TimeGapPolicy:
+        r"""
+        The time-gap policy.
+        """
+    @property
+    def threat_gating(self) -> builtins.bool:
+        r"""
+        Whether cycles without a threat skip planning.
+        """
+    @property
     def active_frame(self) -> typing.Optional[tuple[builtins.float, builtins.float, builtins.float]]:
         r"""
         Pose (x_m, y_m, heading_rad) of the active path's frame (the
         road-aligned frame at its t0) in the odometry frame, or None.
         """
-    def __new__(cls, vehicle: Vehicle, tuning: Tuning, *, mode: typing.Literal['steering', 'braking', 'combined'] = "combined", cycle_dt_s: builtins.float = 0.01) -> Aes:
+    def __new__(cls, vehicle: Vehicle, tuning: Tuning, *, mode: typing.Literal['steering', 'braking', 'combined'] = "combined", cycle_dt_s: builtins.float = 0.01, state_machine: StateMachineTiming | dict[str, float] | None = None, plausibility: PlausibilityLimits | dict[str, float] | None = None, time_gap: TimeGapPolicy | dict[str, float] | None = None, threat_gating: builtins.bool = True) -> Aes:
         r"""
-        Aes(vehicle, tuning, *, mode='combined', cycle_dt_s=0.01)
+        Aes(vehicle, tuning, *, mode='combined', cycle_dt_s=0.01, state_machine=None, plausibility=None, time_gap=None, threat_gating=True)
         
         `mode`: the actuation of the manoeuvre ("steering", "braking",
-        "combined"); `cycle_dt_s`: the period of `step`, in [0.001, 1] s.
+        "combined"); `cycle_dt_s`: the period of `step`, in [0.001, 1] s;
+        `state_machine`, `plausibility`, `time_gap`: the sections of the
+        configuration (typed objects or dicts of their fields, None for the
+        standard ones); `threat_gating`: skip planning without a threat.
         """
     def step(self, *, time_s: builtins.float, ego: EgoState, targets: collections.abc.Iterable[Target], drivable: DrivableSpace, driver_steering_angle_rad: builtins.float = 0.0, driver_override: builtins.bool = False, perception_ok: builtins.bool = True, enable: builtins.bool = True, reset: builtins.bool = False, brake_fault: builtins.bool = False, steering_fault: builtins.bool = False, fatal_fault: builtins.bool = False, mu: builtins.float = 1.0, driver_brake_override: builtins.bool = False) -> StepOutput:
         r"""
@@ -604,6 +647,86 @@ class PathSamples:
     def __repr__(self) -> builtins.str: ...
 
 @typing.final
+class PlausibilityLimits:
+    r"""
+    PlausibilityLimits(*, max_target_speed_mps=..., max_target_yaw_rate_radps=..., max_target_accel_mps2=..., max_target_size_m=..., max_trajectory_extent=..., max_heading_rad=..., )
+    --
+    
+    When a target is a perception fault (the ``plausibility`` argument of
+    :class:`Aes`, the ``[plausibility]`` section of a scenario): a target
+    beyond any limit is dropped and counted in
+    ``StepOutput.dropped_targets``.
+    
+    Every field is an optional keyword argument defaulting to
+    `PlausibilityLimits.standard()`, the hard bounds of the core's maths;
+    each limit must be in (0, its standard value]. Instances are
+    immutable; `replace(**changes)` returns a validated copy.
+    
+    Raises `TypeError` for an unknown keyword or a value of the wrong
+    type, `InputError` for a value out of range (the message names the
+    field).
+    
+    Every field is an optional keyword argument (default: the standard value):
+    - ``max_target_speed_mps``: Largest target speed, m/s, in (0, 100].
+    - ``max_target_yaw_rate_radps``: Largest abs(yaw rate) of a target, rad/s, in (0, 10].
+    - ``max_target_accel_mps2``: Largest abs(acceleration) of a target, m/s², in (0, 50].
+    - ``max_target_size_m``: Largest target length or width, m, in (0, 500].
+    - ``max_trajectory_extent``: Largest abs(x), abs(y) (m) and abs(time) (s) of an explicit trajectory point, in (0, 1e4].
+    - ``max_heading_rad``: Largest abs(heading) of a target or a trajectory point, rad, in (0, 1e6].
+    """
+    @property
+    def max_target_speed_mps(self) -> builtins.float:
+        r"""
+        Largest target speed, m/s, in (0, 100].
+        """
+    @property
+    def max_target_yaw_rate_radps(self) -> builtins.float:
+        r"""
+        Largest abs(yaw rate) of a target, rad/s, in (0, 10].
+        """
+    @property
+    def max_target_accel_mps2(self) -> builtins.float:
+        r"""
+        Largest abs(acceleration) of a target, m/s², in (0, 50].
+        """
+    @property
+    def max_target_size_m(self) -> builtins.float:
+        r"""
+        Largest target length or width, m, in (0, 500].
+        """
+    @property
+    def max_trajectory_extent(self) -> builtins.float:
+        r"""
+        Largest abs(x), abs(y) (m) and abs(time) (s) of an explicit trajectory point, in (0, 1e4].
+        """
+    @property
+    def max_heading_rad(self) -> builtins.float:
+        r"""
+        Largest abs(heading) of a target or a trajectory point, rad, in (0, 1e6].
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        r"""
+        The fields as a dict.
+        """
+    def __repr__(self) -> builtins.str: ...
+    @staticmethod
+    def standard() -> PlausibilityLimits:
+        r"""
+        The standard limits: the hard bounds of the core's maths.
+        """
+    def __hash__(self) -> builtins.int: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, typing.Any]]:
+        r"""
+        Pickle support: `PlausibilityLimits.__new__(**self.to_dict())`
+        rebuilds (and re-validates) the value.
+        """
+    def __new__(cls, *, max_target_speed_mps: builtins.float = 100.0, max_target_yaw_rate_radps: builtins.float = 10.0, max_target_accel_mps2: builtins.float = 50.0, max_target_size_m: builtins.float = 500.0, max_trajectory_extent: builtins.float = 10000.0, max_heading_rad: builtins.float = 1000000.0) -> PlausibilityLimits: ...
+    def replace(self, *, max_target_speed_mps: builtins.float = ..., max_target_yaw_rate_radps: builtins.float = ..., max_target_accel_mps2: builtins.float = ..., max_target_size_m: builtins.float = ..., max_trajectory_extent: builtins.float = ..., max_heading_rad: builtins.float = ...) -> PlausibilityLimits:
+        r"""
+        A validated copy with the given fields changed.
+        """
+
+@typing.final
 class Scenario:
     r"""
     A closed-loop scenario (paper §V): road, ego, driver, sensor, plant,
@@ -665,6 +788,27 @@ class Scenario:
     def tuning(self) -> Tuning:
         r"""
         The AES calibration.
+        """
+    @property
+    def state_machine(self) -> StateMachineTiming:
+        r"""
+        Timers of the AES's state machine (``[state_machine]``).
+        """
+    @property
+    def plausibility(self) -> PlausibilityLimits:
+        r"""
+        Plausibility limits of targets (``[plausibility]``).
+        """
+    @property
+    def time_gap(self) -> TimeGapPolicy:
+        r"""
+        Time-gap policy of the AES (``[time_gap]``).
+        """
+    @property
+    def threat_gating(self) -> builtins.bool:
+        r"""
+        Whether the AES skips planning in cycles without a threat
+        (``threat_gating``).
         """
     @property
     def target_labels(self) -> builtins.list[builtins.str]:
@@ -918,6 +1062,60 @@ class StageCounts:
         The fields as a dict.
         """
     def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class StateMachineTiming:
+    r"""
+    StateMachineTiming(*, abort_hold_s=..., perception_loss_tolerance_s=..., )
+    --
+    
+    Timers of the AES's state machine (the ``state_machine`` argument of
+    :class:`Aes`, the ``[state_machine]`` section of a scenario).
+    
+    Every field is an optional keyword argument defaulting to
+    `StateMachineTiming.standard()`. Instances are immutable;
+    `replace(**changes)` returns a validated copy.
+    
+    Raises `TypeError` for an unknown keyword or a value of the wrong
+    type, `InputError` for a value out of range (the message names the
+    field).
+    
+    Every field is an optional keyword argument (default: the standard value):
+    - ``abort_hold_s``: How long Aborted is shown before the AES re-initialises to Standby, s, in [0, 60]: max(1, round(abort_hold_s / cycle_dt_s)) cycles.
+    - ``perception_loss_tolerance_s``: Longest perception loss during a manoeuvre bridged by driving the last verified path, s, in [0, 60]; a longer loss aborts.
+    """
+    @property
+    def abort_hold_s(self) -> builtins.float:
+        r"""
+        How long Aborted is shown before the AES re-initialises to Standby, s, in [0, 60]: max(1, round(abort_hold_s / cycle_dt_s)) cycles.
+        """
+    @property
+    def perception_loss_tolerance_s(self) -> builtins.float:
+        r"""
+        Longest perception loss during a manoeuvre bridged by driving the last verified path, s, in [0, 60]; a longer loss aborts.
+        """
+    def __new__(cls, *, abort_hold_s: builtins.float = 1.0, perception_loss_tolerance_s: builtins.float = 0.3) -> StateMachineTiming: ...
+    def replace(self, *, abort_hold_s: builtins.float = ..., perception_loss_tolerance_s: builtins.float = ...) -> StateMachineTiming:
+        r"""
+        A validated copy with the given fields changed.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        r"""
+        The fields as a dict.
+        """
+    def __repr__(self) -> builtins.str: ...
+    @staticmethod
+    def standard() -> StateMachineTiming:
+        r"""
+        The standard timing: Aborted shown for 1 s, perception losses up
+        to 0.3 s bridged.
+        """
+    def __hash__(self) -> builtins.int: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, typing.Any]]:
+        r"""
+        Pickle support: `StateMachineTiming.__new__(**self.to_dict())`
+        rebuilds (and re-validates) the value.
+        """
 
 @typing.final
 class StepOutput:
@@ -1199,6 +1397,53 @@ class Target:
     def replace(self, *, x_m: builtins.float = ..., y_m: builtins.float = ..., heading_rad: builtins.float = ..., speed_mps: builtins.float = ..., length_m: builtins.float = ..., width_m: builtins.float = ..., yaw_rate_radps: builtins.float = ..., accel_mps2: builtins.float = ..., kind: typing.Literal['pedestrian', 'cyclist', 'vehicle', 'static'] = ..., trajectory: numpy.typing.NDArray[numpy.float64] | None = ...) -> Target:
         r"""
         A validated copy with the given fields changed (the constructor's keywords).
+        """
+
+@typing.final
+class TimeGapPolicy:
+    r"""
+    TimeGapPolicy(*, max_time_gap_cycles=..., )
+    --
+    
+    When a cycle time is a jump (the ``time_gap`` argument of
+    :class:`Aes`, the ``[time_gap]`` section of a scenario).
+    
+    Every field is an optional keyword argument defaulting to
+    `TimeGapPolicy.standard()`. Instances are immutable;
+    `replace(**changes)` returns a validated copy.
+    
+    Raises `TypeError` for an unknown keyword or a value of the wrong
+    type, `InputError` for a value out of range (the message names the
+    field).
+    
+    Every field is an optional keyword argument (default: the standard value):
+    - ``max_time_gap_cycles``: Largest step between two cycle times that still counts as regular, in cycles of the AES's cycle time, in [1, 1000]: a larger gap (forward or back) is a "jump" (StepOutput.time_issue), which aborts a running manoeuvre.
+    """
+    @property
+    def max_time_gap_cycles(self) -> builtins.float:
+        r"""
+        Largest step between two cycle times that still counts as regular, in cycles of the AES's cycle time, in [1, 1000]: a larger gap (forward or back) is a "jump" (StepOutput.time_issue), which aborts a running manoeuvre.
+        """
+    def __new__(cls, *, max_time_gap_cycles: builtins.float = 10.0) -> TimeGapPolicy: ...
+    def replace(self, *, max_time_gap_cycles: builtins.float = ...) -> TimeGapPolicy:
+        r"""
+        A validated copy with the given fields changed.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        r"""
+        The fields as a dict.
+        """
+    def __repr__(self) -> builtins.str: ...
+    @staticmethod
+    def standard() -> TimeGapPolicy:
+        r"""
+        The standard policy: 10 cycles.
+        """
+    def __hash__(self) -> builtins.int: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, typing.Any]]:
+        r"""
+        Pickle support: `TimeGapPolicy.__new__(**self.to_dict())`
+        rebuilds (and re-validates) the value.
         """
 
 @typing.final

@@ -1,6 +1,7 @@
-//! Shared machinery of the configuration classes (`Vehicle`, `Tuning`):
-//! keyword-argument handling, TOML files and `repr` of floats (the errors
-//! they raise are built in [`crate::error`]).
+//! Shared machinery of the configuration classes (`Vehicle`, `Tuning`,
+//! `StateMachineTiming`, `PlausibilityLimits`, `TimeGapPolicy`):
+//! keyword-argument handling, section arguments, TOML files and `repr` of
+//! floats (the errors they raise are built in [`crate::error`]).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -33,6 +34,45 @@ pub fn keyword_items<'py>(
         }
     }
     Ok(items)
+}
+
+/// A configuration-section argument of type `T` (a frozen keyword-built
+/// class): an instance, a dict of its fields (passed to its constructor as
+/// keywords, so every error is the constructor's, naming the field), or
+/// None / omitted (the constructor without keywords: the standard section).
+///
+/// # Errors
+/// `TypeError` naming `field` (expecting `expected`) for anything else;
+/// the constructor's `TypeError`/`InputError` for a dict.
+pub fn section_arg<T, S>(
+    field: &str,
+    expected: &str,
+    obj: Option<&Bound<'_, PyAny>>,
+    get: impl Fn(&T) -> S,
+) -> PyResult<S>
+where
+    T: pyo3::PyClass<Frozen = pyo3::pyclass::boolean_struct::True> + Sync,
+{
+    let build = |py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>| -> PyResult<S> {
+        let built = py.get_type::<T>().call((), kwargs)?;
+        let value = built
+            .cast::<T>()
+            .map_err(|_| type_error(field, expected, &built))?;
+        Ok(get(value.get()))
+    };
+    match obj {
+        None => Python::attach(|py| build(py, None)),
+        Some(obj) if obj.is_none() => build(obj.py(), None),
+        Some(obj) => {
+            if let Ok(value) = obj.cast::<T>() {
+                return Ok(get(value.get()));
+            }
+            let dict = obj
+                .cast::<PyDict>()
+                .map_err(|_| type_error(field, expected, obj))?;
+            build(obj.py(), Some(dict))
+        }
+    }
 }
 
 /// Reads and deserialises a TOML file; every error names the file.

@@ -23,6 +23,7 @@ use pyo3::prelude::*;
 
 mod capability;
 mod collision;
+mod conditioning;
 mod config;
 mod control;
 mod convert;
@@ -34,6 +35,7 @@ mod planner;
 mod ranking;
 mod record;
 mod sim;
+mod state_machine;
 mod step;
 mod target;
 mod trigger;
@@ -72,6 +74,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InputError", m.py().get_type::<error::InputError>())?;
     m.add_class::<vehicle::PyVehicle>()?;
     m.add_class::<tuning::PyTuning>()?;
+    m.add_class::<state_machine::PyStateMachineTiming>()?;
+    m.add_class::<conditioning::PyPlausibilityLimits>()?;
+    m.add_class::<conditioning::PyTimeGapPolicy>()?;
     m.add_class::<capability::PyCapabilities>()?;
     m.add_class::<capability::PyScenarioCapability>()?;
     m.add_function(wrap_pyfunction!(capability::capabilities, m)?)?;

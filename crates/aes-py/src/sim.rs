@@ -43,10 +43,12 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyList, PyString, PyTuple};
 
+use crate::conditioning::{PyPlausibilityLimits, PyTimeGapPolicy};
 use crate::config::path_arg;
 use crate::control::mode_arg;
 use crate::error::{input_error, io_error, sim_error, type_error};
 use crate::path::PyPath;
+use crate::state_machine::PyStateMachineTiming;
 use crate::tuning::PyTuning;
 use crate::vehicle::PyVehicle;
 
@@ -293,6 +295,37 @@ impl PyScenario {
         PyTuning {
             inner: self.inner.tuning.clone(),
         }
+    }
+
+    /// Timers of the AES's state machine (``[state_machine]``).
+    #[getter]
+    fn state_machine(&self) -> PyStateMachineTiming {
+        PyStateMachineTiming {
+            inner: self.inner.state_machine,
+        }
+    }
+
+    /// Plausibility limits of targets (``[plausibility]``).
+    #[getter]
+    fn plausibility(&self) -> PyPlausibilityLimits {
+        PyPlausibilityLimits {
+            inner: self.inner.plausibility,
+        }
+    }
+
+    /// Time-gap policy of the AES (``[time_gap]``).
+    #[getter]
+    fn time_gap(&self) -> PyTimeGapPolicy {
+        PyTimeGapPolicy {
+            inner: self.inner.time_gap,
+        }
+    }
+
+    /// Whether the AES skips planning in cycles without a threat
+    /// (``threat_gating``).
+    #[getter]
+    fn threat_gating(&self) -> bool {
+        self.inner.threat_gating
     }
 
     /// Labels of the moving targets, in file order (`target<i>.*` channels).

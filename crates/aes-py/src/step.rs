@@ -24,6 +24,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
+use crate::conditioning::{plausibility_arg, time_gap_arg, PyPlausibilityLimits, PyTimeGapPolicy};
 use crate::config::float_repr;
 use crate::control::{mode_arg, mode_name};
 use crate::convert::{self, flag};
@@ -32,6 +33,7 @@ use crate::error::{core_error, type_error};
 use crate::path::{PyPath, PyPathSamples};
 use crate::ranking::PyPathEvaluation;
 use crate::record::py_record;
+use crate::state_machine::{state_machine_arg, PyStateMachineTiming};
 use crate::target::target_set;
 use crate::trigger::decision_name;
 use crate::tuning::PyTuning;
@@ -261,11 +263,28 @@ match s.inner.time_issue {
 /// ``RuntimeError`` rather than racing.
 ///
 /// Args:
+///     vehicle: the car.
+///     tuning: the calibration.
 ///     mode: the actuation of the manoeuvre.
 ///     cycle_dt_s: period of :meth:`step`, in [0.001, 1] s.
+///     state_machine: timers of the state machine
+///         (:class:`StateMachineTiming` or a dict of its fields; None: the
+///         standard timing).
+///     plausibility: when a target is a perception fault
+///         (:class:`PlausibilityLimits` or a dict; None: the standard
+///         limits).
+///     time_gap: when a cycle time is a jump (:class:`TimeGapPolicy` or a
+///         dict; None: the standard policy).
+///     threat_gating: skip planning in cycles without a threat, with the
+///         same decisions (the real-time default); False plans every cycle.
+///
+/// These are the sections of the core's one configuration
+/// (``aes_core::aes::AesConfig``), validated together once, here; the
+/// scenario file sets the same sections (``docs/scenarios.md``).
 ///
 /// Raises:
-///     InputError: an invalid ``cycle_dt_s`` or ``mode``.
+///     InputError: an invalid ``cycle_dt_s`` or ``mode``, or a section's
+///         field (the message names it).
 ///     TypeError: an argument of the wrong type.
 #[pyo3_stub_gen::derive::gen_stub_pyclass]
 #[pyclass(name = "Aes", module = "aes._core")]
@@ -298,6 +317,7 @@ macro_rules! named_flags {
 }
 
 named_flags!(
+    threat_gating,
     driver_override,
     perception_ok,
     enable,
@@ -311,15 +331,29 @@ named_flags!(
 #[pyo3_stub_gen::derive::gen_stub_pymethods]
 #[pymethods]
 impl PyAes {
-    /// Aes(vehicle, tuning, *, mode='combined', cycle_dt_s=0.01)
+    /// Aes(vehicle, tuning, *, mode='combined', cycle_dt_s=0.01, state_machine=None, plausibility=None, time_gap=None, threat_gating=True)
     ///
     /// `mode`: the actuation of the manoeuvre ("steering", "braking",
-    /// "combined"); `cycle_dt_s`: the period of `step`, in [0.001, 1] s.
+    /// "combined"); `cycle_dt_s`: the period of `step`, in [0.001, 1] s;
+    /// `state_machine`, `plausibility`, `time_gap`: the sections of the
+    /// configuration (typed objects or dicts of their fields, None for the
+    /// standard ones); `threat_gating`: skip planning without a threat.
     #[new]
     #[pyo3(
-        signature = (vehicle, tuning, *, mode = "combined", cycle_dt_s = 0.01),
-        text_signature = "(vehicle, tuning, *, mode='combined', cycle_dt_s=0.01)"
+        signature = (
+            vehicle,
+            tuning,
+            *,
+            mode = "combined",
+            cycle_dt_s = 0.01,
+            state_machine = None,
+            plausibility = None,
+            time_gap = None,
+            threat_gating = true,
+        ),
+        text_signature = "(vehicle, tuning, *, mode='combined', cycle_dt_s=0.01, state_machine=None, plausibility=None, time_gap=None, threat_gating=True)"
     )]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
@@ -332,11 +366,22 @@ impl PyAes {
         #[gen_stub(override_type(type_repr = "typing.Literal['steering', 'braking', 'combined']", imports = ("typing",)))]
         mode: &'static str,
         #[pyo3(from_py_with = convert::cycle_dt_s)] cycle_dt_s: f64,
+        #[gen_stub(override_type(type_repr = "StateMachineTiming | dict[str, float] | None", imports = ()))]
+        state_machine: Option<&Bound<'_, PyAny>>,
+        #[gen_stub(override_type(type_repr = "PlausibilityLimits | dict[str, float] | None", imports = ()))]
+        plausibility: Option<&Bound<'_, PyAny>>,
+        #[gen_stub(override_type(type_repr = "TimeGapPolicy | dict[str, float] | None", imports = ()))]
+        time_gap: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = threat_gating)] threat_gating: bool,
     ) -> PyResult<Self> {
         let mode = mode_arg(&pyo3::types::PyString::new(py, mode))?;
         let aes = Aes::new(AesConfig {
             mode,
             cycle_dt_s,
+            state_machine: state_machine_arg(state_machine)?,
+            plausibility: plausibility_arg(plausibility)?,
+            time_gap: time_gap_arg(time_gap)?,
+            threat_gating,
             ..AesConfig::standard(vehicle, tuning)
         })
         .map_err(core_error)?;
@@ -494,6 +539,36 @@ impl PyAes {
         PyTuning {
             inner: self.inner.config().tuning.clone(),
         }
+    }
+
+    /// The timers of the state machine.
+    #[getter]
+    fn state_machine(&self) -> PyStateMachineTiming {
+        PyStateMachineTiming {
+            inner: self.inner.config().state_machine,
+        }
+    }
+
+    /// The plausibility limits of targets.
+    #[getter]
+    fn plausibility(&self) -> PyPlausibilityLimits {
+        PyPlausibilityLimits {
+            inner: self.inner.config().plausibility,
+        }
+    }
+
+    /// The time-gap policy.
+    #[getter]
+    fn time_gap(&self) -> PyTimeGapPolicy {
+        PyTimeGapPolicy {
+            inner: self.inner.config().time_gap,
+        }
+    }
+
+    /// Whether cycles without a threat skip planning.
+    #[getter]
+    fn threat_gating(&self) -> bool {
+        self.inner.config().threat_gating
     }
 
     /// The path set of the last cycle that planned (left, then right;
