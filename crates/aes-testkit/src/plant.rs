@@ -17,7 +17,6 @@
 //! u = max(v, 0.1 m/s) keeps the steady-state gains finite at standstill.
 
 use aes_core::aes::{EgoState, StepOutput};
-use aes_core::control::controller::STEERING_ACTUATOR_TIME_CONSTANT_S;
 use aes_core::control::ControlMode;
 use aes_core::math;
 use aes_core::state_machine::AesState;
@@ -82,12 +81,13 @@ pub enum SteeringActuator {
 }
 
 impl SteeringActuator {
-    /// The actuator the core's controller compensates
-    /// (`STEERING_ACTUATOR_TIME_CONSTANT_S`).
+    /// The first-order lag of [`Vehicle::passenger_car`]
+    /// (`steering_time_constant_s`, 0.1 s), the one the core's controller
+    /// compensates for that vehicle.
     #[must_use]
     pub fn standard() -> Self {
         Self::Lagged {
-            time_constant_s: STEERING_ACTUATOR_TIME_CONSTANT_S,
+            time_constant_s: Vehicle::passenger_car().steering_time_constant_s,
         }
     }
 }

@@ -78,9 +78,13 @@ use crate::vehicle::Vehicle;
 /// Time constant τ of the first-order steering actuator lag of
 /// [`Vehicle::passenger_car`], s.
 ///
-/// The controller no longer uses it: it compensates the vehicle's own
-/// steering lag, [`Vehicle::steering_servo_lag_s`] (deprecated in spirit;
-/// kept for the test plants that model the preset).
+/// The controller does not use it: it compensates the vehicle's own
+/// steering lag, [`Vehicle::steering_servo_lag_s`], from the field
+/// [`Vehicle::steering_time_constant_s`] (0.1 s for the preset).
+#[deprecated(
+    since = "0.1.0",
+    note = "a field now: use `Vehicle::steering_time_constant_s` (0.1 s for `Vehicle::passenger_car()`)"
+)]
 pub const STEERING_ACTUATOR_TIME_CONSTANT_S: f64 = 0.1;
 
 /// Longest RK4 step of the delay predictor, s.
