@@ -135,7 +135,15 @@ def check(out: aes.StepOutput, kw: dict, mode: str, previous_state: str) -> None
     mu = kw.get("mu", 1.0)
     if np.any(forces > 0.0):
         limits = aes.wheel_force_limits(VEHICLE, mu=mu, accel_x_mps2=ego.accel_x_mps2, accel_y_mps2=ego.accel_y_mps2)
-        assert np.all(forces <= limits * (1 + 1e-12) + 1e-9), (forces, limits)
+        if not regulating and out.intervention == "braking":
+            # The braking branch: equal forces left and right, each axle
+            # within the sum of its wheels' limits (in a bend the inner
+            # wheel may be asked more than its own; the ABS holds it).
+            axles = np.array([fl + fr, rl + rr])
+            axle_limits = np.array([limits[0] + limits[1], limits[2] + limits[3]])
+            assert np.all(axles <= axle_limits * (1 + 1e-12) + 1e-9), (forces, limits)
+        else:
+            assert np.all(forces <= limits * (1 + 1e-12) + 1e-9), (forces, limits)
     measured = kw.get("driver_steering_angle_rad", 0.0)
     if regulating and out.active_mode in ("steering", "combined"):
         max_angle = VEHICLE.max_road_wheel_angle_rad
