@@ -34,6 +34,7 @@ mod path;
 mod planner;
 mod ranking;
 mod record;
+mod scenario;
 mod sim;
 mod state_machine;
 mod step;
@@ -99,10 +100,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<step::PyEgoState>()?;
     m.add_class::<step::PyStepOutput>()?;
     m.add_class::<step::PyAes>()?;
-    // Closed-loop simulator (sim.rs).
-    m.add_class::<sim::PyScenario>()?;
+    // Closed-loop simulator (scenario.rs, sim.rs).
+    m.add_class::<scenario::PyScenario>()?;
     m.add_class::<sim::PySimulationRun>()?;
-    m.add_function(wrap_pyfunction!(sim::scenario_catalog, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::scenario_catalog, m)?)?;
     m.add_function(wrap_pyfunction!(sim::run_scenario, m)?)?;
     Ok(())
 }
