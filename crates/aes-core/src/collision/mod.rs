@@ -9,6 +9,7 @@
 //! | [`distance_obb_obb`] | exact box–box distance (proximity cost) |
 //! | [`four_stage`] | the per-instant decision, steps 2–4 |
 //! | [`swept_body`] | growth of a box that covers its motion between samples |
+//! | [`swept_ego`] | the ego body along a path: its box, motion bounds, swept box |
 //! | [`time_grid`] | the coarse time grid (step 1) |
 //! | [`path_check`] | one path against all targets over time (steps 1–4) |
 //!
@@ -50,6 +51,7 @@ pub mod intersection_test_circle_circle;
 pub mod intersection_test_obb_obb;
 pub mod path_check;
 pub mod swept_body;
+pub mod swept_ego;
 pub mod time_grid;
 
 pub use bounding_circles::{circumscribed_circle, InscribedCircles, MAX_INSCRIBED_CIRCLES};
