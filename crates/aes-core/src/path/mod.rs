@@ -29,11 +29,24 @@
 //! relative to the road at a point is ψ − κ·s (see [`Path::road_point`]).
 //! Curvatures are the *total* path curvature (road + evasive), 1/m, positive
 //! to the left.
+//!
+//! # Files
+//! | file | what |
+//! |---|---|
+//! | `mod.rs` | [`Path`], its breakpoints, validation, queries ([`Path::sample_at`], road points, lateral extreme) |
+//! | `segment.rs` | one polynomial piece and its exact integration (Gauss–Legendre, arcs in closed form) |
+//! | `sampler.rs` | [`PathSampler`], the incremental grid sampler |
 
 use crate::error::{check_finite, check_non_negative, check_positive, check_range, AesError};
 use crate::limits::{BREAKPOINTS, MAX_PRESAMPLE_STEPS};
-use crate::math::{abs, ceil, sin_cos, to_f64, wrap_angle};
-use crate::road::{sinc, to_road, RoadPoint};
+use crate::math::{abs, to_f64, wrap_angle};
+use crate::road::{to_road, RoadPoint};
+
+mod sampler;
+mod segment;
+
+pub use sampler::PathSampler;
+use segment::{make_sample, Node, Segment};
 
 /// Most samples one [`PathSampler`] or [`Path::sample_into`] call produces,
 /// minus one: the grid of a path has at most this many steps.
@@ -44,31 +57,12 @@ pub const MAX_SAMPLER_STEPS: usize = MAX_PRESAMPLE_STEPS;
 /// truncation error of the rule is ≈ 6e-10·0.2⁸ ≈ 1.4e-15 of the arc length.
 pub const GL_MAX_HEADING_STEP_RAD: f64 = 0.2;
 
-/// Most Gauss–Legendre sub-intervals in one integration span (bounds the loop
-/// for absurd inputs; 64 × 0.2 rad is two full turns).
-const GL_MAX_SUBINTERVALS: usize = 64;
-
 /// Grid points of the lateral-extreme scan in [`Path::max_lateral_offset_m`].
 const LATERAL_SCAN_STEPS: usize = 64;
 /// Golden-section iterations refining the lateral extreme.
 const LATERAL_REFINE_ITERATIONS: usize = 28;
 /// Two times coincide on the sampling grid when closer than this, s.
 const TIME_EPS_S: f64 = 1e-9;
-
-/// 4-point Gauss–Legendre nodes on [−1, 1].
-const GL_NODES: [f64; 4] = [
-    -0.861_136_311_594_052_6,
-    -0.339_981_043_584_856_3,
-    0.339_981_043_584_856_3,
-    0.861_136_311_594_052_6,
-];
-/// 4-point Gauss–Legendre weights (sum 2).
-const GL_WEIGHTS: [f64; 4] = [
-    0.347_854_845_137_453_9,
-    0.652_145_154_862_546_1,
-    0.652_145_154_862_546_1,
-    0.347_854_845_137_453_9,
-];
 
 /// Side of the evasive manoeuvre.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -130,110 +124,6 @@ pub struct PathSample {
     pub speed_mps: f64,
     /// Longitudinal acceleration dv/dt of the segment, m/s² (0 after t9).
     pub accel_x_mps2: f64,
-}
-
-/// Cached state at a breakpoint.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-struct Node {
-    x_m: f64,
-    y_m: f64,
-    heading_rad: f64,
-}
-
-/// One polynomial piece of a path, starting at a breakpoint.
-#[derive(Clone, Copy, Debug)]
-struct Segment {
-    start_s: f64,
-    speed_mps: f64,
-    accel_mps2: f64,
-    curvature_per_m: f64,
-    curvature_rate_per_m_s: f64,
-    start: Node,
-}
-
-impl Segment {
-    fn speed(&self, tau: f64) -> f64 {
-        self.speed_mps + self.accel_mps2 * tau
-    }
-
-    fn curvature(&self, tau: f64) -> f64 {
-        self.curvature_per_m + self.curvature_rate_per_m_s * tau
-    }
-
-    /// ψ(τ), the exact cubic.
-    fn heading(&self, tau: f64) -> f64 {
-        let (v, a, rho, r) = (
-            self.speed_mps,
-            self.accel_mps2,
-            self.curvature_per_m,
-            self.curvature_rate_per_m_s,
-        );
-        self.start.heading_rad
-            + tau * (v * rho + tau * (0.5 * (v * r + a * rho) + tau * (a * r / 3.0)))
-    }
-
-    /// Bound on |ψ̇| = |v·ρ| over [τa, τb] (both linear, so the product is
-    /// bounded by the product of the end-point maxima).
-    fn heading_rate_bound(&self, tau_a: f64, tau_b: f64) -> f64 {
-        let v_max = abs(self.speed(tau_a)).max(abs(self.speed(tau_b)));
-        let rho_max = abs(self.curvature(tau_a)).max(abs(self.curvature(tau_b)));
-        v_max * rho_max
-    }
-
-    /// Displacement ∫_{τa}^{τb} v (cos ψ, sin ψ) dσ, m.
-    fn displacement(&self, tau_a: f64, tau_b: f64) -> (f64, f64) {
-        let span = tau_b - tau_a;
-        if !(span > 0.0) {
-            return (0.0, 0.0);
-        }
-        if self.accel_mps2 == 0.0 && self.curvature_rate_per_m_s == 0.0 {
-            // Circular arc (or straight line): chord of length L·sinc(φ/2)
-            // along the mean heading.
-            let length = self.speed_mps * span;
-            let half_turn = 0.5 * self.curvature_per_m * length;
-            let chord = length * sinc(half_turn);
-            let (s, c) = sin_cos(self.heading(tau_a) + half_turn);
-            return (chord * c, chord * s);
-        }
-        let turn = self.heading_rate_bound(tau_a, tau_b) * span;
-        let pieces = subinterval_count(turn);
-        let h = span / to_f64(pieces);
-        let (mut dx, mut dy) = (0.0, 0.0);
-        let mut lo = tau_a;
-        for _ in 0..pieces {
-            let mid = lo + 0.5 * h;
-            for (node, weight) in GL_NODES.iter().zip(GL_WEIGHTS.iter()) {
-                let tau = mid + 0.5 * h * node;
-                let w = 0.5 * h * weight * self.speed(tau);
-                let (s, c) = sin_cos(self.heading(tau));
-                dx += w * c;
-                dy += w * s;
-            }
-            lo += h;
-        }
-        (dx, dy)
-    }
-
-    /// The node at τb, advanced from `from` (the state at τa).
-    fn advance(&self, from: Node, tau_a: f64, tau_b: f64) -> Node {
-        let (dx, dy) = self.displacement(tau_a, tau_b);
-        Node {
-            x_m: from.x_m + dx,
-            y_m: from.y_m + dy,
-            heading_rad: self.heading(tau_b),
-        }
-    }
-}
-
-/// Number of Gauss–Legendre sub-intervals for a heading change `turn_rad`.
-fn subinterval_count(turn_rad: f64) -> usize {
-    let wanted = ceil(turn_rad / GL_MAX_HEADING_STEP_RAD);
-    let mut n: usize = 1;
-    // Bounded count-up instead of a float→int cast.
-    while n < GL_MAX_SUBINTERVALS && to_f64(n) < wanted {
-        n = n.saturating_add(1);
-    }
-    n
 }
 
 /// Longest path accepted by [`Path::from_breakpoints`], s.
@@ -799,176 +689,6 @@ impl Path {
         pick(pick(best_d, sign * fc), sign * fe)
     }
 }
-
-fn make_sample(time_s: f64, node: Node, seg: &Segment, tau: f64) -> PathSample {
-    PathSample {
-        time_s,
-        x_m: node.x_m,
-        y_m: node.y_m,
-        heading_rad: node.heading_rad,
-        curvature_per_m: seg.curvature(tau),
-        speed_mps: seg.speed(tau),
-        accel_x_mps2: seg.accel_mps2,
-    }
-}
-
-/// Incremental sampler of a [`Path`] on the grid t0, t0 + dt, …, t9
-/// (from [`Path::sampler`] / [`Path::try_sampler`]). At most
-/// `MAX_SAMPLER_STEPS + 1` items.
-///
-/// On a constant-curvature, constant-speed segment the regular steps need no
-/// trigonometric call at all: each step's chord is the previous one rotated
-/// by ρ·v·dt (a rotation recurrence set up with two calls per segment, its
-/// rounding drift below 1e-12 over the longest grid); clothoid steps use the
-/// 4-point Gauss–Legendre rule. Crossing a breakpoint restarts from its
-/// cached state, so errors never build up over the path.
-#[derive(Clone, Debug)]
-pub struct PathSampler<'a> {
-    path: &'a Path,
-    dt_s: f64,
-    index: usize,
-    count: usize,
-    segment: usize,
-    seg: Segment,
-    time_s: f64,
-    node: Node,
-    arc: Option<ArcStepper>,
-}
-
-/// Rotation recurrence for regular steps on an arc segment.
-#[derive(Clone, Copy, Debug)]
-struct ArcStepper {
-    /// Unit direction of the previous step's chord (cos, sin).
-    dir: (f64, f64),
-    /// Rotation by ρ·v·dt (cos, sin).
-    rot: (f64, f64),
-    /// Rotation by ρ·v·dt/2 (cos, sin): chord direction → end heading.
-    half: (f64, f64),
-    /// Chord length of one regular step, m.
-    chord_m: f64,
-}
-
-fn rotate(v: (f64, f64), r: (f64, f64)) -> (f64, f64) {
-    (v.0 * r.0 - v.1 * r.1, v.0 * r.1 + v.1 * r.0)
-}
-
-impl<'a> PathSampler<'a> {
-    fn new(path: &'a Path, dt_s: f64, count: usize) -> Self {
-        Self {
-            path,
-            dt_s,
-            index: 0,
-            count,
-            segment: 0,
-            seg: path.cached_segment(0),
-            time_s: 0.0,
-            node: path.nodes.first().copied().unwrap_or_default(),
-            arc: None,
-        }
-    }
-
-    /// The grid step actually used, s.
-    #[must_use]
-    pub fn dt_s(&self) -> f64 {
-        self.dt_s
-    }
-
-    /// The next sample with the (cos, sin) of its heading, for callers that
-    /// orient a body along the path (on an arc segment these come from the
-    /// rotation recurrence, agreeing with `sin_cos(heading)` to ~1e-13).
-    pub fn next_oriented(&mut self) -> Option<(PathSample, (f64, f64))> {
-        let (sample, direction) = self.step(true)?;
-        let direction = direction.unwrap_or_else(|| {
-            let (s, c) = sin_cos(sample.heading_rad);
-            (c, s)
-        });
-        Some((sample, direction))
-    }
-
-    /// One step; the heading direction when it came for free.
-    fn step(&mut self, want_direction: bool) -> Option<(PathSample, Option<(f64, f64)>)> {
-        if self.index >= self.count {
-            return None;
-        }
-        let last = self.index.saturating_add(1) == self.count;
-        let t = if last {
-            self.path.duration_s()
-        } else {
-            to_f64(self.index) * self.dt_s
-        };
-        self.index = self.index.saturating_add(1);
-        // Move to the last breakpoint ≤ t, restarting from its cached state.
-        while self.segment.saturating_add(1) < BREAKPOINTS {
-            let next = self.segment.saturating_add(1);
-            let t_next = self.path.time(next);
-            if t_next <= t {
-                self.segment = next;
-                self.time_s = t_next;
-                self.node = self.path.nodes.get(next).copied().unwrap_or_default();
-                self.seg = self.path.cached_segment(next);
-                self.arc = None;
-            } else {
-                break;
-            }
-        }
-        let seg = self.seg;
-        let tau_a = self.time_s - seg.start_s;
-        let tau_b = t - seg.start_s;
-        let span = tau_b - tau_a;
-        let is_arc = seg.accel_mps2 == 0.0 && seg.curvature_rate_per_m_s == 0.0;
-        let regular = !last && abs(span - self.dt_s) <= 1e-9 * self.dt_s;
-        let mut direction = None;
-        if is_arc && regular && span > 0.0 {
-            let stepper = match self.arc {
-                Some(mut a) => {
-                    a.dir = rotate(a.dir, a.rot);
-                    a
-                }
-                None => {
-                    let turn = seg.curvature_per_m * seg.speed_mps * span;
-                    let (s_mid, c_mid) = sin_cos(seg.heading(tau_a) + 0.5 * turn);
-                    let (s_rot, c_rot) = sin_cos(turn);
-                    let (s_half, c_half) = sin_cos(0.5 * turn);
-                    ArcStepper {
-                        dir: (c_mid, s_mid),
-                        rot: (c_rot, s_rot),
-                        half: (c_half, s_half),
-                        chord_m: seg.speed_mps * span * sinc(0.5 * turn),
-                    }
-                }
-            };
-            self.arc = Some(stepper);
-            self.node = Node {
-                x_m: self.node.x_m + stepper.chord_m * stepper.dir.0,
-                y_m: self.node.y_m + stepper.chord_m * stepper.dir.1,
-                heading_rad: seg.heading(tau_b),
-            };
-            if want_direction {
-                direction = Some(rotate(stepper.dir, stepper.half));
-            }
-        } else {
-            self.arc = None;
-            self.node = seg.advance(self.node, tau_a, tau_b);
-        }
-        self.time_s = t;
-        Some((make_sample(t, self.node, &seg, tau_b), direction))
-    }
-}
-
-impl Iterator for PathSampler<'_> {
-    type Item = PathSample;
-
-    fn next(&mut self) -> Option<PathSample> {
-        self.step(false).map(|(sample, _)| sample)
-    }
-
-    fn size_hint(&self) -> (usize, Option<usize>) {
-        let left = self.count.saturating_sub(self.index);
-        (left, Some(left))
-    }
-}
-
-impl ExactSizeIterator for PathSampler<'_> {}
 
 #[cfg(test)]
 #[allow(clippy::arithmetic_side_effects)]
