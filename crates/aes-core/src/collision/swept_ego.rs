@@ -20,6 +20,7 @@ use crate::vehicle::Vehicle;
 
 /// The bare ego body at a path sample, inflated by `margin_m` (≥ 0).
 #[must_use]
+#[inline]
 pub fn ego_body_at(sample: &PathSample, vehicle: &Vehicle, margin_m: f64) -> Obb {
     let body = Obb::from_validated(
         sample.x_m,
@@ -41,6 +42,7 @@ pub fn ego_body_at(sample: &PathSample, vehicle: &Vehicle, margin_m: f64) -> Obb
 /// [`Path::end_curvature_per_m`]). The same values as
 /// [`Path::sample_at`] without integrating the position.
 #[must_use]
+#[inline]
 pub fn breakpoint_speed_curvature_at(path: &Path, time_s: f64) -> (f64, f64) {
     let mut previous: Option<crate::path::Breakpoint> = None;
     for bp in path.breakpoints() {
@@ -72,6 +74,7 @@ pub fn breakpoint_speed_curvature_at(path: &Path, time_s: f64) -> (f64, f64) {
 /// largest speed v̄ and |yaw rate| v̄·ρ̄ (exact maxima of the
 /// piecewise-linear speed and curvature, see the module docs).
 #[must_use]
+#[inline]
 pub fn path_motion_bound(path: &Path, from_s: f64, to_s: f64) -> MotionBound {
     let (v_a, k_a) = breakpoint_speed_curvature_at(path, from_s);
     let (v_b, k_b) = breakpoint_speed_curvature_at(path, to_s);
@@ -167,6 +170,7 @@ pub fn swept_ego_box(
 
 /// [`swept_ego_box`] from an already computed `sample` of `path`.
 #[must_use]
+#[inline]
 pub fn swept_ego_box_at(
     path: &Path,
     sample: &PathSample,

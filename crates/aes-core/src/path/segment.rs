@@ -47,15 +47,18 @@ pub(super) struct Segment {
 }
 
 impl Segment {
+    #[inline]
     pub(super) fn speed(&self, tau: f64) -> f64 {
         self.speed_mps + self.accel_mps2 * tau
     }
 
+    #[inline]
     pub(super) fn curvature(&self, tau: f64) -> f64 {
         self.curvature_per_m + self.curvature_rate_per_m_s * tau
     }
 
     /// ψ(τ), the exact cubic.
+    #[inline]
     pub(super) fn heading(&self, tau: f64) -> f64 {
         let (v, a, rho, r) = (
             self.speed_mps,
@@ -110,6 +113,7 @@ impl Segment {
     }
 
     /// The node at τb, advanced from `from` (the state at τa).
+    #[inline]
     pub(super) fn advance(&self, from: Node, tau_a: f64, tau_b: f64) -> Node {
         let (dx, dy) = self.displacement(tau_a, tau_b);
         Node {
@@ -132,6 +136,7 @@ fn subinterval_count(turn_rad: f64) -> usize {
 }
 
 /// The sample at `time_s` on `seg`, τ = `tau` into it, at `node`.
+#[inline]
 pub(super) fn make_sample(time_s: f64, node: Node, seg: &Segment, tau: f64) -> PathSample {
     PathSample {
         time_s,
