@@ -13,6 +13,15 @@ JSON documents (``--json``) round every float to :data:`JSON_DIGITS`
 significant digits (``3.01``, not ``3.0100000000000002``), except the paths'
 ``breakpoints`` of ``aes plan``, which stay exact so that a path can be
 rebuilt from them; keys are those of the Python API.
+
+One file of about 900 lines, on purpose: it is one block, the command
+line. Its five subcommands (``plan``, ``simulate``, ``scenarios``,
+``ncap``, ``sweep``) share the parser class, the one-line errors, the exit
+codes, the JSON rounding and the progress line, and each is one
+``_add_<name>_parser``/``_cmd_<name>`` pair of about 150 lines that reads
+top to bottom. The work itself lives in the library (``aes.simulation``,
+``aes.sweeps``, ``aes.openscenario``). When a sixth subcommand comes, the
+next step is a package with one module per subcommand.
 """
 
 from __future__ import annotations

@@ -67,6 +67,14 @@
 //! trigger in Standby, where no paths are planned, or `targets_available`
 //! during a manoeuvre, whose path stays verified until the path check says
 //! otherwise).
+//!
+//! # One file
+//! About 710 lines without the tests, just over the 700 of issue #11, on
+//! purpose: this is one block of the architecture (the paper's state
+//! diagram). The states, the events, the transition table, its timing and
+//! the memory that bounds it belong together, and the priorities above
+//! specify the table. Split up, [`update`] would be read apart from the
+//! types it matches on.
 
 use serde::{Deserialize, Serialize};
 

@@ -86,6 +86,14 @@
 //! σ²(τ) = P_pp + 2τ P_pv + τ² P_vv + q τ³/3 (largest axis). A caller may
 //! grow the target's box by a multiple of it (the simulator's adapter adds
 //! `box_margin_sigmas · σ(0)` to each side).
+//!
+//! # One file
+//! About 730 lines without the tests (a hundred of them are this
+//! specification): one block of the architecture, the tracker. The per-axis
+//! filter, the track with its classification and the tracker's association,
+//! capacity and report share the track's private state, and the rules above
+//! cover all three. A split would need that state public to the crate
+//! without making any part easier to read.
 
 use core::cmp::Ordering;
 

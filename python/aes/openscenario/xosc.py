@@ -46,6 +46,16 @@ pedestrian; ours are the box centres and the ego's centre of gravity):
   :func:`_synchronize`), ``LightStateAction`` and ``VariableAction`` (notes).
 * **Stop trigger**: its conditions are checked to be of the supported kinds
   and mapped to ``duration_s`` (the run also ends at the first contact).
+
+One file of about 1 100 lines (a hundred of them are this specification),
+on purpose: it is one block, the storyboard interpreter. The package has
+already split out what stands alone (expressions, parameters, OpenDRIVE
+roads, the NCAP protocol, variations, reports). What is left is
+``_Importer``, whose methods read the entities, the init and the story into
+one shared state (the resolved entities, the parameter scopes, the road),
+plus the small XML and catalog helpers it alone uses. Split by storyboard
+element, each part would need that state passed around and nothing would
+be reusable alone.
 """
 
 from __future__ import annotations

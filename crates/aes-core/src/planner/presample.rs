@@ -8,6 +8,16 @@
 //! ([`crate::path::Path::sampler`]) is used instead, at `presample_dt_s`, so
 //! that the planner's check and every later consumer of the path (collision
 //! check, tests) see the same positions.
+//!
+//! # One file
+//! About 790 lines without the tests, kept as one file: this is one
+//! algorithm of the planner. Its parts are the body and limits in road
+//! coordinates, the fine grid that mirrors the sampler's, the certified
+//! lower bounds between evaluated points, and the adaptive depth-first pass
+//! that refines only where a bound does not prove the body inside. Each part
+//! exists only for the pass, and the pass is specified by how they fit (the
+//! bounds must hold on exactly the grid the pass walks). They have no use
+//! alone, so a split would give files with no use alone either.
 
 use core::f64::consts::{FRAC_PI_2, PI};
 
