@@ -34,7 +34,7 @@ _PYTHON_LAYER = {
     "scenarios": "aes.simulation",
     "simulate": "aes.simulation",
     "sweep": "aes.sweeps",
-    "sweep_summary": "aes.sweeps",
+    "sweep_summary": "aes.sweep_stats",
 }
 
 

@@ -73,7 +73,8 @@ from aes._core import (
 from aes._core import Scenario, SimulationRun, run_scenario, scenario_catalog
 from aes.simulation import SimulationResult, load_scenario, scenarios, simulate
 
-# Sweeps and Monte Carlo runs (issue #14): aes.sweep, aes.sweep_summary.
+# Sweeps and Monte Carlo runs (issue #14): aes.sweep, aes.sweep_summary
+# (defined in aes.sweep_stats, re-exported by aes.sweeps).
 from aes.sweeps import sweep, sweep_summary
 
 

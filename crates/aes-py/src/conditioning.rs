@@ -11,9 +11,9 @@ use aes_core::conditioning::{PlausibilityLimits, TimeGapPolicy};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::config::{keyword_items, section_arg};
+use crate::config::{apply_keywords, section_arg};
 use crate::convert::real;
-use crate::error::{core_error, unexpected_keyword};
+use crate::error::core_error;
 use crate::record::py_record;
 
 /// Compile-time reminder: adding a field to a section breaks this
@@ -121,18 +121,16 @@ impl PyPlausibilityLimits {
         base: &PlausibilityLimits,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let mut limits = *base;
-        for (name, value) in keyword_items(kwargs)? {
-            if !Self::set_field(&mut limits, &name, &value)? {
-                return Err(unexpected_keyword(
-                    "PlausibilityLimits",
-                    &name,
-                    Self::KEYWORDS,
-                ));
-            }
-        }
-        limits.validate().map_err(core_error)?;
-        Ok(Self { inner: limits })
+        let validate = |p: &PlausibilityLimits| p.validate().map_err(core_error);
+        apply_keywords(
+            "PlausibilityLimits",
+            Self::KEYWORDS,
+            base,
+            kwargs,
+            Self::set_field,
+            validate,
+        )
+        .map(|inner| Self { inner })
     }
 }
 
@@ -207,14 +205,16 @@ py_record! {
 impl PyTimeGapPolicy {
     /// `base` with the keyword arguments applied, validated.
     fn with_keywords(base: &TimeGapPolicy, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let mut policy = *base;
-        for (name, value) in keyword_items(kwargs)? {
-            if !Self::set_field(&mut policy, &name, &value)? {
-                return Err(unexpected_keyword("TimeGapPolicy", &name, Self::KEYWORDS));
-            }
-        }
-        policy.validate().map_err(core_error)?;
-        Ok(Self { inner: policy })
+        let validate = |t: &TimeGapPolicy| t.validate().map_err(core_error);
+        apply_keywords(
+            "TimeGapPolicy",
+            Self::KEYWORDS,
+            base,
+            kwargs,
+            Self::set_field,
+            validate,
+        )
+        .map(|inner| Self { inner })
     }
 }
 

@@ -11,7 +11,7 @@ use pyo3::types::PyDict;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
-use crate::error::{input_error, io_error, toml_error, type_error};
+use crate::error::{input_error, io_error, toml_error, type_error, unexpected_keyword};
 
 /// A file path argument: `str` or `os.PathLike`.
 ///
@@ -34,6 +34,32 @@ pub fn keyword_items<'py>(
         }
     }
     Ok(items)
+}
+
+/// `base` with the keyword arguments of a call applied one by one by `set`
+/// (the `set_field` of a `py_record!` class: `false` for a name that is no
+/// settable field, a `TypeError` naming `class` and its `keywords`), then
+/// checked by `validate`: the keyword constructor and `replace` of the
+/// configuration classes whose every keyword is optional.
+///
+/// # Errors
+/// `TypeError` for an unknown keyword; the errors of `set` and `validate`.
+pub fn apply_keywords<T: Clone>(
+    class: &str,
+    keywords: &[&str],
+    base: &T,
+    kwargs: Option<&Bound<'_, PyDict>>,
+    set: impl Fn(&mut T, &str, &Bound<'_, PyAny>) -> PyResult<bool>,
+    validate: impl Fn(&T) -> PyResult<()>,
+) -> PyResult<T> {
+    let mut value = base.clone();
+    for (name, item) in keyword_items(kwargs)? {
+        if !set(&mut value, &name, &item)? {
+            return Err(unexpected_keyword(class, &name, keywords));
+        }
+    }
+    validate(&value)?;
+    Ok(value)
 }
 
 /// A configuration-section argument of type `T` (a frozen keyword-built

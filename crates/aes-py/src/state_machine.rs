@@ -11,9 +11,9 @@ use aes_core::state_machine::StateMachineTiming;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::config::{keyword_items, section_arg};
+use crate::config::{apply_keywords, section_arg};
 use crate::convert::real;
-use crate::error::{core_error, unexpected_keyword};
+use crate::error::core_error;
 use crate::record::py_record;
 
 /// Compile-time reminder: adding a field to [`StateMachineTiming`] breaks
@@ -110,18 +110,15 @@ impl PyStateMachineTiming {
         base: &StateMachineTiming,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let mut timing = *base;
-        for (name, value) in keyword_items(kwargs)? {
-            if !Self::set_field(&mut timing, &name, &value)? {
-                return Err(unexpected_keyword(
-                    "StateMachineTiming",
-                    &name,
-                    Self::KEYWORDS,
-                ));
-            }
-        }
-        validate(&timing)?;
-        Ok(Self { inner: timing })
+        apply_keywords(
+            "StateMachineTiming",
+            Self::KEYWORDS,
+            base,
+            kwargs,
+            Self::set_field,
+            validate,
+        )
+        .map(|inner| Self { inner })
     }
 }
 

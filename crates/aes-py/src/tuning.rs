@@ -12,9 +12,9 @@ use aes_core::{LateralAccelPoint, Tuning};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyString, PyTuple};
 
-use crate::config::{keyword_items, load_toml, path_arg, save_toml};
+use crate::config::{apply_keywords, load_toml, path_arg, save_toml};
 use crate::convert::{self, flag, integer, real};
-use crate::error::{core_error, core_error_in, input_error, type_error, unexpected_keyword};
+use crate::error::{core_error, core_error_in, input_error, type_error};
 use crate::record::py_record;
 
 const THRESHOLD_EXPECTED: &str = "a list of (speed_mps, lateral_accel_mps2) pairs";
@@ -357,14 +357,16 @@ py_record! {
 impl PyTuning {
     /// `base` with the keyword arguments applied, validated.
     fn with_keywords(base: &Tuning, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let mut tuning = base.clone();
-        for (name, value) in keyword_items(kwargs)? {
-            if !Self::set_field(&mut tuning, &name, &value)? {
-                return Err(unexpected_keyword("Tuning", &name, Self::KEYWORDS));
-            }
-        }
-        tuning.validate().map_err(core_error)?;
-        Ok(Self { inner: tuning })
+        let validate = |t: &Tuning| t.validate().map_err(core_error);
+        apply_keywords(
+            "Tuning",
+            Self::KEYWORDS,
+            base,
+            kwargs,
+            Self::set_field,
+            validate,
+        )
+        .map(|inner| Self { inner })
     }
 }
 
