@@ -12,11 +12,13 @@
 //!   ([`PlausibilityLimits::target_is_plausible`]) targets within
 //!   `tuning.max_target_range_m`, moved from the vehicle frame by
 //!   `road_from_vehicle` (the rotation by the ego's heading relative to the
-//!   road);
+//!   road), vehicles **predicted along their lane** on a curved road
+//!   ([`crate::lane_following`]);
 //!
 //! and, on request during a manoeuvre, the **targets in the frame of the
-//! active path** (`targets_in_path`, [`Conditioning::targets_in_frame`] with
-//! `path_from_vehicle`). Every later block reads only conditioned inputs: an
+//! active path** (`targets_in_path`, [`Conditioning::targets_in_frame_on_road`]
+//! with `path_from_vehicle` and the curvature of the manoeuvre's drivable
+//! space). Every later block reads only conditioned inputs: an
 //! invalid ego state never reaches the maths, an implausible target (a
 //! perception fault, e.g. a 1e300 m box that would block every path) is
 //! dropped and counted.
@@ -32,6 +34,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::Pose2;
 use crate::error::{check_finite, check_range, AesError};
 use crate::geometry::road_from_vehicle;
+use crate::lane_following::lane_following_yaw_rate_radps;
 use crate::limits::{MAX_PREDICTED_POINTS, MAX_SPEED_MPS, SPEED_RANGE_EXPECTED};
 use crate::math::{abs, hypot};
 use crate::step_io::{InputIssue, StepInput, TimeIssue};
@@ -381,10 +384,11 @@ impl Conditioning {
             dropped_targets: 0,
         };
         if inputs_ok && out.perception_ok {
-            let (in_range, dropped) = self.targets_in_frame(
+            let (in_range, dropped) = self.targets_in_frame_on_road(
                 input.targets,
                 road_from_vehicle,
                 input.ego.speed_mps,
+                input.drivable.road_curvature_per_m(),
                 targets_in_road,
             );
             out.targets_in_range = in_range;
@@ -413,6 +417,22 @@ impl Conditioning {
         ego_speed_mps: f64,
         out: &mut TargetSet,
     ) -> (usize, usize) {
+        self.targets_in_frame_on_road(from, frame_from_vehicle, ego_speed_mps, 0.0, out)
+    }
+
+    /// [`Self::targets_in_frame`] into a road-aligned frame F on a road of
+    /// curvature `road_curvature_per_m` (F's reference line through its
+    /// origin, as [`crate::road`]): vehicles are predicted along their lane
+    /// ([`crate::lane_following`]). Curvature 0: exactly
+    /// [`Self::targets_in_frame`].
+    pub fn targets_in_frame_on_road(
+        &self,
+        from: &TargetSet,
+        frame_from_vehicle: Pose2,
+        ego_speed_mps: f64,
+        road_curvature_per_m: f64,
+        out: &mut TargetSet,
+    ) -> (usize, usize) {
         out.clear();
         let mut dropped: usize = from.refused_for_capacity();
         for tracked in from.iter() {
@@ -439,7 +459,7 @@ impl Conditioning {
             if !(hypot(t.x_m, t.y_m) - reach_m <= range_m) {
                 continue;
             }
-            if push_in_frame(tracked, frame_from_vehicle, out).is_err() {
+            if push_in_frame(tracked, frame_from_vehicle, road_curvature_per_m, out).is_err() {
                 dropped = dropped.saturating_add(1);
             }
         }
@@ -448,10 +468,13 @@ impl Conditioning {
 }
 
 /// Appends `tracked` (vehicle frame) to `out`, moved into the frame in which
-/// the vehicle has pose `frame_from_vehicle`.
+/// the vehicle has pose `frame_from_vehicle`, a road-aligned frame on a road
+/// of curvature `road_curvature_per_m` (lane-following prediction of
+/// vehicles, [`crate::lane_following`]).
 fn push_in_frame(
     tracked: &TrackedTarget,
     frame_from_vehicle: Pose2,
+    road_curvature_per_m: f64,
     out: &mut TargetSet,
 ) -> Result<(), AesError> {
     let t = tracked.target();
@@ -463,7 +486,15 @@ fn push_in_frame(
         ..*t
     };
     match tracked.prediction() {
-        Prediction::Ctra => out.push(moved),
+        Prediction::Ctra => out.push(
+            match lane_following_yaw_rate_radps(&moved, road_curvature_per_m) {
+                Some(yaw_rate_radps) => Target {
+                    yaw_rate_radps,
+                    ..moved
+                },
+                None => moved,
+            },
+        ),
         Prediction::Trajectory(trajectory) => {
             let mut points: Vec<TrajectoryPoint, MAX_PREDICTED_POINTS> = Vec::new();
             for p in trajectory.points() {
@@ -560,4 +591,70 @@ pub fn validate_step_input(input: &StepInput) -> Result<(), AesError> {
         "must be in [0.05, 1.5]",
     )?;
     Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::arithmetic_side_effects, clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::road::{from_road, RoadPoint};
+    use crate::target::TargetKind;
+
+    fn vehicle_on_road(k: f64, s: f64, d: f64, relative: f64, speed: f64) -> Target {
+        let (x_m, y_m) = from_road(RoadPoint { s_m: s, d_m: d }, k);
+        Target {
+            x_m,
+            y_m,
+            heading_rad: k * s + relative,
+            speed_mps: speed,
+            length_m: 4.5,
+            width_m: 1.8,
+            yaw_rate_radps: 0.0,
+            accel_mps2: 0.0,
+            kind: TargetKind::Vehicle,
+        }
+    }
+
+    #[test]
+    fn conditioning_on_a_curved_road_sets_the_lane_yaw_rate_and_on_a_straight_one_nothing() {
+        let conditioning = Conditioning {
+            plausibility: PlausibilityLimits::standard(),
+            max_time_gap_s: 0.1,
+            max_target_range_m: 100.0,
+            closing_horizon_s: 8.0,
+        };
+        let k = 0.02;
+        let mut from = TargetSet::new();
+        from.push(vehicle_on_road(k, 30.0, 3.5, core::f64::consts::PI, 15.0))
+            .unwrap();
+        from.push(Target {
+            kind: TargetKind::Pedestrian,
+            ..vehicle_on_road(k, 30.0, 1.0, 0.0, 1.5)
+        })
+        .unwrap();
+        let frame = Pose2 {
+            x_m: 0.0,
+            y_m: 0.0,
+            heading_rad: 0.0,
+        };
+        let mut out = TargetSet::new();
+        assert_eq!(
+            conditioning.targets_in_frame_on_road(&from, frame, 20.0, k, &mut out),
+            (2, 0)
+        );
+        let yaw: heapless::Vec<f64, 4> = out.iter().map(|t| t.target().yaw_rate_radps).collect();
+        assert!(
+            (yaw[0] + k / (1.0 - k * 3.5) * 15.0).abs() < 1e-12,
+            "{yaw:?}"
+        );
+        assert_eq!(yaw[1], 0.0);
+        let mut straight = TargetSet::new();
+        assert_eq!(
+            conditioning.targets_in_frame(&from, frame, 20.0, &mut straight),
+            (2, 0)
+        );
+        for (a, b) in straight.iter().zip(from.iter()) {
+            assert_eq!(a.target(), b.target());
+        }
+    }
 }

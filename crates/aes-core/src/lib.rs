@@ -21,6 +21,7 @@
 //! | §IV-F State control                 | [`state_machine`] |
 //! | §IV-G Motion control                | [`control`]       |
 //! | input conditioning (frames, plausibility, time) | [`conditioning`], [`geometry`] |
+//! | vehicles predicted along their lane on a curve | [`lane_following`] |
 //! | all blocks, one cycle               | [`aes`] ([`aes::Aes::step`]: condition → plan → monitor → decide → control), [`step_io`] |
 //! | one configuration, in sections      | [`config`] ([`config::AesConfig`]) |
 //! | the word of every enum variant      | [`vocab`]         |
@@ -43,6 +44,7 @@ pub mod control;
 pub mod drivable;
 pub mod error;
 pub mod geometry;
+pub mod lane_following;
 pub mod limits;
 pub mod math;
 pub mod path;

@@ -11,8 +11,11 @@
 //!   (t − `age_s`), the tracker filters it (constant velocity, stationary
 //!   hypothesis, coasting over dropouts, bad data dropped) and predicts
 //!   every track to the cycle time; each track becomes a CTRA `Target` in
-//!   the current vehicle frame (zero yaw rate and acceleration; a stationary
-//!   track has speed 0 and its box heading), its length and width grown by
+//!   the current vehicle frame (zero yaw rate: on a curved road the core
+//!   predicts vehicles along their lane from the drivable space's curvature,
+//!   `aes_core::lane_following::lane_following_yaw_rate_radps`; the track's
+//!   deceleration, below; a stationary track has speed 0 and its box
+//!   heading), its length and width grown by
 //!   [`BOX_MARGIN_SIGMAS`]·σ_p on each side (σ_p the track's position
 //!   standard deviation). The tracker's measurement noise is the scenario
 //!   sensor's, floored at [`MIN_TRACKER_NOISE`] (a noiseless sensor still

@@ -104,10 +104,11 @@ impl Aes {
             if health.usable && !out.manoeuvre_complete {
                 let path_from_vehicle =
                     frame_from_body(m.odometry_from_path, odometry_from_vehicle(&input.ego));
-                let (_, dropped) = conditioning.targets_in_frame(
+                let (_, dropped) = conditioning.targets_in_frame_on_road(
                     input.targets,
                     path_from_vehicle,
                     input.ego.speed_mps,
+                    m.drivable.road_curvature_per_m(),
                     &mut self.targets_in_path,
                 );
                 out.dropped_targets = Some(dropped);
