@@ -145,11 +145,28 @@ fn random_config(rng: &mut ChaCha8Rng) -> AesConfig {
         ControlMode::Combined,
     ][rng.random_range(0..3)];
     let cycle_dt_s = [0.01, 0.01, 0.02, 0.05][rng.random_range(0..4)];
-    AesConfig {
+    let mut config = AesConfig {
         mode,
         cycle_dt_s,
         ..AesConfig::standard(Vehicle::passenger_car(), tuning)
+    };
+    // The other sections of the one configuration (issue #11 item 2):
+    // timers from one cycle to seconds, the time-gap policy from the
+    // tightest to a loose one, threat gating on or off.
+    // Drawn from a second stream of the case's generator, so that the
+    // cases' worlds stay those of the main stream (the short run's coverage
+    // of the states is a property of those worlds).
+    let mut sections = rng.clone();
+    sections.set_stream(1);
+    if sections.random_bool(0.15) {
+        config.state_machine.abort_hold_s =
+            [cycle_dt_s, 0.25, 1.0, 3.0][sections.random_range(0..4)];
+        config.state_machine.perception_loss_tolerance_s =
+            [0.0, cycle_dt_s, 0.3, 1.0][sections.random_range(0..4)];
+        config.time_gap.max_time_gap_cycles = [2.0, 3.0, 10.0, 60.0][sections.random_range(0..4)];
+        config.threat_gating = sections.random_bool(0.5);
     }
+    config
 }
 
 fn random_object(rng: &mut ChaCha8Rng, ego_speed_mps: f64) -> WorldObject {
