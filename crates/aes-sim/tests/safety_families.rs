@@ -10,7 +10,9 @@
 //! - no evasive steering where braking alone avoids (the AEB-only car, a
 //!   weaker brake than the AES's, stops in time);
 //! - never silently off (the AES leaves Off in its first cycle and never
-//!   returns to it).
+//!   returns to it);
+//! - never off the road (on a curve the ego starts in steady cornering and
+//!   the lane-keeping driver keeps its lane, `aes_sim::driver`).
 //!
 //! The table of every point is printed (`cargo test -p aes-sim --test
 //! safety_families -- --nocapture`); docs/results.md carries it.
@@ -108,12 +110,16 @@ pub fn scenario(p: &Point) -> Scenario {
     let duration = (arrive_s + 2.0)
         .max(1.5 + v / (0.8 * p.mu * 9.81))
         .min(arrive_s + 4.0);
-    // The driver holds the steady-state steering of the curve (the car
-    // would leave a curved road otherwise).
-    let car = aes_core::Vehicle::passenger_car();
-    let driver_sw = car.steering_ratio
-        * (car.wheelbase_m() + car.understeer_gradient_rad_per_mps2() * v * v)
-        * p.curvature_per_m;
+    // On a curve the ego starts in steady cornering and the driver keeps its
+    // lane (`[driver] mode = "lane_keeping"`); before, the driver held the
+    // linear single-track curve angle open loop, and the ego left its lane
+    // (and, braking, the road by up to 1.1 m) whatever the AES did. On the
+    // straight road the default open-loop driver at 0.
+    let (cornering, driver) = if p.curvature_per_m != 0.0 {
+        ("start_cornering = true", "mode = \"lane_keeping\"")
+    } else {
+        ("", "")
+    };
     let toml = format!(
         r#"name = "family"
 duration_s = {duration}
@@ -130,9 +136,9 @@ friction_coefficient = {mu}
 speed_mps = {v}
 s_m = 0.0
 vehicle = "passenger_car"
-
+{cornering}
 [driver]
-steering_wheel_angle_rad = {driver_sw}
+{driver}
 
 [sensor]
 range_m = 100.0
@@ -216,7 +222,7 @@ fn known(p: &Point) -> Option<&'static str> {
         .map(|k| k.4)
 }
 
-/// The violations of the four assertions at one point (empty: it holds).
+/// The violations of the five assertions at one point (empty: it holds).
 pub fn violations(o: &Outcome) -> Vec<&'static str> {
     let mut v = Vec::new();
     if o.aes_collision && !o.aeb_collision {
@@ -233,6 +239,9 @@ pub fn violations(o: &Outcome) -> Vec<&'static str> {
     }
     if o.off {
         v.push("silently off");
+    }
+    if o.departure_m > 0.0 {
+        v.push("left the road");
     }
     v
 }
