@@ -122,14 +122,16 @@ def family_scenario(speed_kmh: float, target: str, late: bool, mu: float, curvat
     kind, speed, heading, size = FAMILY_KINDS[target]
     d = -speed * arrive
     duration = min(max(arrive + 2.0, 1.5 + v / (0.8 * mu * 9.81)), arrive + 4.0)
-    car = aes.Vehicle.passenger_car()
-    sw = car.steering_ratio * (car.wheelbase_m + car.understeer_gradient_rad_per_mps2 * v * v) * curvature
+    # On a curve: a steady cornering start and the lane-keeping driver (as
+    # the Rust families).
+    cornering = "start_cornering = true\n" if curvature != 0.0 else ""
+    driver = 'mode = "lane_keeping"\n' if curvature != 0.0 else ""
     text = (
         f'name = "family"\nduration_s = {duration}\ncontrol_mode = "combined"\n\n'
         f"[road]\nleft_edge_m = 5.25\nright_edge_m = -1.75\nlane_width_m = 3.5\n"
         f"curvature_per_m = {curvature}\nfriction_coefficient = {mu}\n\n"
-        f'[ego]\nspeed_mps = {v}\ns_m = 0.0\nvehicle = "passenger_car"\n\n'
-        f"[driver]\nsteering_wheel_angle_rad = {sw}\n\n"
+        f'[ego]\nspeed_mps = {v}\ns_m = 0.0\nvehicle = "passenger_car"\n{cornering}\n'
+        f"[driver]\n{driver}\n"
         f"[sensor]\nrange_m = 100.0\nfield_of_view_rad = 2.5\n\n"
         f'[[targets]]\nlabel = "target"\nkind = "{kind}"\ns_m = {s_target}\nd_m = {d}\n'
         f"heading_rad = {heading}\nspeed_mps = {speed}\n{size}hidden_until = {{ ego_gap_m = {gap} }}\n"
