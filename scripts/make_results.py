@@ -684,7 +684,11 @@ def main(argv: list[str] | None = None) -> int:
         "at 4 m/s crossing from the right, timed to be mid-lane on arrival), detection early (95 m, or 1.5 "
         "stopping distances + 10 m) or late (0.6 stopping distances, at least 12 m), friction and curvature. "
         "Each point is run with the AES (default policy `brake_first`, docs/paper-notes.md, \"The emergency "
-        "policy\") and with the AEB-only baseline in the same scenario. Branch: the policy branches that acted."
+        "policy\") and with the AEB-only baseline in the same scenario. Branch: the policy branches that acted. "
+        "The road is two-way (the format's default): the free lane to the left may carry oncoming traffic beyond "
+        "the 100 m sensor range, so the AES assumes a phantom oncoming car at the edge of its coverage "
+        "(docs/paper-notes.md row 32) and evades into that lane only where it is through before such a car could "
+        "be there; elsewhere it brakes (\"warning, braking\": no path was feasible)."
     )
     w("")
     w("| km/h | target | detection | μ | curvature [1/m] | AES | AEB only | branches |")
