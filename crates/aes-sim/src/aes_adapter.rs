@@ -58,16 +58,12 @@
 //! after 60 on the sidewalk is kept. The adapter reports every sensed
 //! object it could not pass (tracker and set) as `aes.adapter_dropped`.
 
-use std::borrow::Cow;
-
 use aes_core::aes::{Aes, EgoState, Faults, StepInput, StepOutput};
 use aes_core::drivable::{DrivableSpace, DEFAULT_STRIP_WIDTH_M, REAR_EXTENT_M};
 use aes_core::math::{abs, atan2, hypot, sin_cos};
-use aes_core::phantom::{oncoming_phantom, PhantomCar, SensorCoverage};
-use aes_core::policy::Intervention;
 use aes_core::relevance::Corridor;
 use aes_core::road::to_road;
-use aes_core::state_machine::{AesState, TransitionReason};
+use aes_core::state_machine::AesState;
 use aes_core::target::{Target, TargetKind, TargetSet};
 use aes_core::target_tracker::{
     Detection, TargetTracker, TrackerConfig, TrackerReport, TrackerState,
@@ -77,6 +73,13 @@ use crate::error::SimError;
 use crate::interface::{ActuatorRequest, Controller, ControllerInput, RoadGeometry};
 use crate::perception::SensedTarget;
 use crate::scenario::{ControlMode, Scenario};
+
+mod oncoming;
+mod status;
+
+use oncoming::OncomingTraffic;
+pub use oncoming::MIN_ONCOMING_SPEED_MPS;
+pub use status::AesStatus;
 
 /// Below this speed a sensed target is treated as standing (its heading is
 /// its box's), m/s.
@@ -223,23 +226,6 @@ pub struct AesController {
     oncoming: Option<OncomingTraffic>,
 }
 
-/// Where oncoming traffic may be and how fast it may come
-/// ([`AesController::phantoms`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct OncomingTraffic {
-    /// Offset d of the centre line: lanes whose centre lies left of it may
-    /// carry oncoming traffic, m.
-    centre_line_m: f64,
-    /// The phantom's size and speed bound.
-    car: PhantomCar,
-    /// The forward sensor's coverage.
-    coverage: SensorCoverage,
-}
-
-/// Default speed bound of unseen oncoming traffic when the scenario gives
-/// none and the ego is slower: 50 km/h, the urban limit, m/s.
-pub const MIN_ONCOMING_SPEED_MPS: f64 = 50.0 / 3.6;
-
 impl AesController {
     /// The AES configured from the scenario ([`Scenario::aes_config`]).
     ///
@@ -283,100 +269,6 @@ impl AesController {
             rear_side_covered: sensor.rear_side_range_m > 0.0,
             speed_history: Vec::new(),
         })
-    }
-
-    /// Oncoming traffic of a two-way road: the centre line (default the
-    /// left edge of the ego's starting lane, the ego starting on its
-    /// centre), the speed bound (default the
-    /// ego's initial speed, at least [`MIN_ONCOMING_SPEED_MPS`]), a car of
-    /// the scenario format's default vehicle size, the forward sensor.
-    fn oncoming_traffic(scenario: &Scenario) -> Result<OncomingTraffic, SimError> {
-        let road = &scenario.road;
-        let centre_line_m = road
-            .centre_line_m
-            .unwrap_or(scenario.ego.lateral_offset_m + 0.5 * road.lane_width_m);
-        let speed =
-            road.oncoming_speed_mps
-                .unwrap_or(if scenario.ego.speed_mps > MIN_ONCOMING_SPEED_MPS {
-                    scenario.ego.speed_mps
-                } else {
-                    MIN_ONCOMING_SPEED_MPS
-                });
-        let (length, width) = crate::scenario::default_target_size_m(TargetKind::Vehicle);
-        let car = PhantomCar::new(speed, length, width)
-            .map_err(|e| SimError::config("road.oncoming_speed_mps", e.to_string()))?;
-        let sensor = &scenario.sensor;
-        let half_fov = 0.5 * sensor.field_of_view_rad;
-        let coverage = SensorCoverage::new(
-            sensor
-                .mount_x_m
-                .unwrap_or_else(|| scenario.ego.vehicle.cog_to_front_bumper_m()),
-            sensor.mount_y_m,
-            sensor.range_m,
-            if half_fov < core::f64::consts::PI {
-                half_fov
-            } else {
-                core::f64::consts::PI
-            },
-        )
-        .map_err(|e| SimError::config(&format!("sensor.{}", e.field()), e.to_string()))?;
-        Ok(OncomingTraffic {
-            centre_line_m,
-            car,
-            coverage,
-        })
-    }
-
-    /// The phantom oncoming cars of this cycle (vehicle frame): one per lane
-    /// left of the centre line (lanes of `lane_width_m`, the first starting
-    /// at the centre line) that overlaps the road and does not hold the
-    /// ego's CoG (an ego overtaking in the oncoming lane does not brake for
-    /// a car nobody has seen), at the far edge of the forward sensor's
-    /// coverage of the lane's centre
-    /// ([`aes_core::phantom::oncoming_phantom`]). A lane whose phantom the
-    /// core cannot place (heading to the road beyond ±1.5 rad, a lane near
-    /// the road's centre of curvature) counts as unseen: its phantom stands
-    /// beside the ego.
-    fn phantoms(&self, road: &RoadGeometry, out: &mut Vec<Target>) {
-        let Some(o) = &self.oncoming else {
-            return;
-        };
-        let w = road.lane_width_m;
-        let d = road.lateral_offset_m;
-        let left_abs = road.left_edge_offset_m + d;
-        // Bounded: the validated edges and centre line lie within ±100 m
-        // and lanes are ≥ 1 m wide (at most 200 lanes).
-        let mut centre = o.centre_line_m + 0.5 * w;
-        let mut lanes = 0_u32;
-        while w > 0.0 && centre - 0.5 * w < left_abs && lanes < 200 {
-            if abs(centre - d) >= 0.5 * w {
-                let t = oncoming_phantom(
-                    &o.coverage,
-                    &o.car,
-                    centre - d,
-                    road.curvature_per_m,
-                    road.heading_relative_rad,
-                )
-                .unwrap_or_else(|_| {
-                    let (length, width) =
-                        crate::scenario::default_target_size_m(TargetKind::Vehicle);
-                    Target {
-                        x_m: 0.0,
-                        y_m: centre - d,
-                        heading_rad: core::f64::consts::PI,
-                        speed_mps: 0.0,
-                        length_m: length,
-                        width_m: width,
-                        yaw_rate_radps: 0.0,
-                        accel_mps2: 0.0,
-                        kind: TargetKind::Vehicle,
-                    }
-                });
-                out.push(t);
-            }
-            centre += w;
-            lanes += 1;
-        }
     }
 
     /// The wrapped AES (path set, active path, state).
@@ -672,139 +564,6 @@ impl Controller for AesController {
                 status
             },
         }
-    }
-}
-
-/// The AES's status of one cycle: the `aes.*` status channels
-/// ([`Self::CHANNELS`], values by position in [`Self::values`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AesStatus {
-    /// State after the cycle (channel: [`state_code`]).
-    pub state: AesState,
-    /// TTC of the selected path, s (∞ in regulation).
-    pub ttc_s: f64,
-    /// TTE of the selected path, s.
-    pub tte_s: f64,
-    /// Lateral tracking error, m.
-    pub lateral_error_m: f64,
-    /// Heading tracking error, rad.
-    pub heading_error_rad: f64,
-    /// Yaw moment command, N·m.
-    pub yaw_moment_nm: f64,
-    /// Steering command, rad.
-    pub steering_command_rad: f64,
-    /// Switched to a replanned path this cycle.
-    pub replanned: bool,
-    /// The active path failed its validity check this cycle.
-    pub active_path_invalid: bool,
-    /// Paths planned this cycle.
-    pub paths_planned: usize,
-    /// Of which feasible.
-    pub paths_feasible: usize,
-    /// Targets within range.
-    pub targets_in_range: usize,
-    /// Sensed objects the adapter could not pass (capacity: detections the
-    /// full tracker dropped, tracks it replaced by more relevant ones,
-    /// tracks and obstacles the target set left out).
-    pub adapter_dropped: usize,
-    /// Time since the manoeuvre started, s (NaN outside one).
-    pub manoeuvre_time_s: Option<f64>,
-    /// In the stabilisation phase after the path (the transition reason
-    /// `stabilising`): the AES holds the car along the road until it is
-    /// stable enough to hand back.
-    pub stabilising: bool,
-    /// The acting branch of the emergency policy (channel: its index, 0
-    /// none … 4 evading_with_braking).
-    pub intervention: Intervention,
-    /// Deceleration request, m/s².
-    pub decel_request_mps2: f64,
-    /// Braking alone (from now) avoids every predicted collision.
-    pub braking_avoids: bool,
-}
-
-impl AesStatus {
-    /// The channel names (without the runner's `status.` prefix), in the
-    /// order of [`Self::values`].
-    pub const CHANNELS: [&'static str; 18] = [
-        "aes.state",
-        "aes.ttc_s",
-        "aes.tte_s",
-        "aes.lateral_error_m",
-        "aes.heading_error_rad",
-        "aes.yaw_moment_nm",
-        "aes.steering_command_rad",
-        "aes.replanned",
-        "aes.active_path_invalid",
-        "aes.paths_planned",
-        "aes.paths_feasible",
-        "aes.targets_in_range",
-        "aes.adapter_dropped",
-        "aes.manoeuvre_time_s",
-        "aes.stabilising",
-        "aes.intervention",
-        "aes.decel_request_mps2",
-        "aes.braking_avoids",
-    ];
-
-    /// The status of the cycle that gave `out`, with `dropped` objects the
-    /// adapter could not pass.
-    #[must_use]
-    pub fn of(out: &StepOutput, dropped: usize) -> Self {
-        Self {
-            state: out.state,
-            ttc_s: out.ttc_s,
-            tte_s: out.tte_s,
-            lateral_error_m: out.lateral_error_m,
-            heading_error_rad: out.heading_error_rad,
-            yaw_moment_nm: out.yaw_moment_nm,
-            steering_command_rad: out.steering_angle_rad,
-            replanned: out.replanned,
-            active_path_invalid: out.active_path_invalid,
-            paths_planned: out.paths_planned,
-            paths_feasible: out.paths_feasible,
-            targets_in_range: out.targets_in_range,
-            adapter_dropped: dropped,
-            manoeuvre_time_s: out.manoeuvre_time_s,
-            stabilising: out.reason == TransitionReason::Stabilising,
-            intervention: out.intervention,
-            decel_request_mps2: out.deceleration_request_mps2,
-            braking_avoids: out.braking_avoids,
-        }
-    }
-
-    /// The channel values, in the order of [`Self::CHANNELS`] (flags 0/1,
-    /// counts as floats, no manoeuvre time as NaN).
-    #[must_use]
-    pub fn values(&self) -> [f64; 18] {
-        let flag = |b: bool| if b { 1.0 } else { 0.0 };
-        [
-            state_code(self.state),
-            self.ttc_s,
-            self.tte_s,
-            self.lateral_error_m,
-            self.heading_error_rad,
-            self.yaw_moment_nm,
-            self.steering_command_rad,
-            flag(self.replanned),
-            flag(self.active_path_invalid),
-            aes_core::math::to_f64(self.paths_planned),
-            aes_core::math::to_f64(self.paths_feasible),
-            aes_core::math::to_f64(self.targets_in_range),
-            aes_core::math::to_f64(self.adapter_dropped),
-            self.manoeuvre_time_s.unwrap_or(f64::NAN),
-            flag(self.stabilising),
-            aes_core::math::to_f64(self.intervention.index()),
-            self.decel_request_mps2,
-            flag(self.braking_avoids),
-        ]
-    }
-
-    /// (name, value) pairs for [`ActuatorRequest::status`] (names borrowed).
-    pub fn channels(&self) -> impl Iterator<Item = (Cow<'static, str>, f64)> {
-        Self::CHANNELS
-            .into_iter()
-            .zip(self.values())
-            .map(|(name, value)| (Cow::Borrowed(name), value))
     }
 }
 
