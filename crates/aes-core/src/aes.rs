@@ -351,8 +351,7 @@ impl Aes {
             plausibility: self.config.plausibility,
             max_time_gap_s: self.config.time_gap.max_time_gap_cycles * self.config.cycle_dt_s,
             max_target_range_m: self.config.tuning.max_target_range_m,
-            closing_horizon_s: crate::trigger::ttc_horizon_s(&self.config.tuning)
-                + self.config.tuning.post_manoeuvre_horizon_s,
+            closing_horizon_s: crate::relevance::relevance_horizon_s(&self.config.tuning),
         };
         let cond = conditioning.condition(input, &mut self.time, &mut self.targets_in_road);
         let steer_ok = !input.faults.steering_actuator_fault;

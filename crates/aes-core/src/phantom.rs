@@ -37,7 +37,7 @@
 //! assert_eq!(t.speed_mps, 25.0);
 //! ```
 
-use crate::error::{check_finite, check_non_negative, check_positive, check_range, AesError};
+use crate::error::{check_finite, check_positive, check_range, AesError};
 use crate::math::{abs, atan2, hypot, sin_cos};
 use crate::road::{from_road, road_heading_at, RoadPoint};
 use crate::target::{Target, TargetKind};
@@ -132,7 +132,6 @@ impl PhantomCar {
     /// # Errors
     /// The field that is non-finite or out of range.
     pub fn new(speed_mps: f64, length_m: f64, width_m: f64) -> Result<Self, AesError> {
-        check_non_negative("speed_mps", speed_mps)?;
         check_range(
             "speed_mps",
             speed_mps,

@@ -138,10 +138,19 @@ pub struct Corridor {
     pub heading_to_road_rad: f64,
 }
 
+/// The horizon of relevance and of the closing-speed range filter
+/// ([`crate::conditioning::Conditioning::closing_horizon_s`]), s: the TTC
+/// horizon ([`ttc_horizon_s`]) plus `tuning.post_manoeuvre_horizon_s`, the
+/// longest span any check of a cycle looks ahead.
+#[must_use]
+pub fn relevance_horizon_s(tuning: &Tuning) -> f64 {
+    ttc_horizon_s(tuning) + tuning.post_manoeuvre_horizon_s
+}
+
 impl Corridor {
     /// The corridor of a cycle: `drivable`'s lateral limits and curvature,
     /// the ego's half width, rear bumper and `tuning.safety_margin_m`,
-    /// H = [`ttc_horizon_s`] + `tuning.post_manoeuvre_horizon_s`.
+    /// H = [`relevance_horizon_s`].
     #[must_use]
     pub fn new(
         vehicle: &Vehicle,
@@ -154,7 +163,7 @@ impl Corridor {
             left_m: drivable.left_limit_m() + widen_m,
             right_m: drivable.right_limit_m() - widen_m,
             rear_m: vehicle.cog_to_rear_bumper_m() - tuning.safety_margin_m,
-            horizon_s: ttc_horizon_s(tuning) + tuning.post_manoeuvre_horizon_s,
+            horizon_s: relevance_horizon_s(tuning),
             road_curvature_per_m: drivable.road_curvature_per_m(),
             heading_to_road_rad,
         }
