@@ -91,8 +91,14 @@ because we could not re-check them here: look them up in the PDFs.
   there an intervention counts only if it avoids the collision, and the
   evasion is meant to stay close to the car's own lane. In our report every
   point of these three scenarios needs avoidance to pass (a speed reduction
-  is a fail), and the AES's largest lateral displacement is reported. The
-  in-lane limit itself is **not yet applied** (see the gaps).
+  is a fail), and the AES's largest lateral displacement is reported.
+  **In-lane rule:** `aes ncap` runs these three with the drivable space
+  limited to the ego's lane (the file's lane width, 3.5 m) widened by
+  0.3 m beyond each lane line (`--in-lane TOL_M` sets it, `--open-surface`
+  lifts it), and reports how far the body left that band. The 0.3 m is
+  ours: it is the line-crossing allowance of Euro NCAP's lane-support
+  tests as we read them, not a number quoted from the CA-FC protocol's
+  steering section.
 - **Warning (FCW) tests** score the warning to a driver who then reacts;
   the simulated driver does not react to warnings, so they are not run.
 
@@ -218,52 +224,91 @@ def protocol_section(doc: dict[str, Any], img_rel: str) -> str:
     return "\n".join(lines)
 
 
-#: Tolerance on the lane lines of the in-lane steering run, m (ours; check
-#: the protocol's value).
-IN_LANE_TOLERANCE_M = 0.3
+#: Sensor ranges of the section where braking comes too late, m.
+SHORT_SENSOR_RANGES_M = (10.0, 12.0)
 
 
-def in_lane_section(tol_m: float, progress: bool) -> str:
-    plan = ncap.plan("2026", sorted(ncap.STEERING_SCENARIOS["2026"]))
+def _steering_plan() -> ncap.Plan:
+    return ncap.plan("2026", sorted(ncap.STEERING_SCENARIOS["2026"]))
 
-    def show(i: int, n: int, label: str) -> None:
+
+def _run(label: str, progress: bool, **kwargs: Any) -> list[dict[str, Any]]:
+    def show(i: int, n: int, text: str) -> None:
         if progress:
-            print(f"\rin-lane: {i}/{n} {label[:60]:<60}", end="\n" if i >= n else "", file=sys.stderr, flush=True)
+            print(f"\r{label}: {i}/{n} {text[:60]:<60}", end="\n" if i >= n else "", file=sys.stderr, flush=True)
 
-    results = [r.to_dict() for r in ncap.run(plan, progress=show, in_lane_tolerance_m=tol_m)]
+    return [r.to_dict() for r in ncap.run(_steering_plan(), progress=show, **kwargs)]
+
+
+def open_surface_section(progress: bool) -> str:
+    results = _run("open surface", progress, in_lane_tolerance_m=None)
     lines = [
-        f"## The steering tests within the lane (`aes ncap --in-lane {tol_m:g}`)\n",
-        f"The same 2026 steering tests with the drivable space limited to the ego's 3.5 m lane plus {tol_m:g} m "
-        "beyond each lane line (our stand-in for the protocol's in-lane expectation; the tolerance is ours, "
-        "not quoted from the protocol).\n",
-        "| scenario | points | AES avoided | AES largest lane departure, m | AEB-only avoided |",
-        "|---|---|---|---|---|",
+        "## The steering tests on the open surface (`aes ncap --open-surface`)\n",
+        "The same 2026 steering tests with the whole test surface of the files drivable (the AES may evade "
+        "anywhere on it), for comparison with the in-lane rule above.\n",
+        "| scenario | points | AES avoided | AES steered | AES largest lateral displacement, m | AEB-only avoided |",
+        "|---|---|---|---|---|---|",
     ]
     for sid, res in by_scenario(results).items():
-        dep = max((r["aes"]["lane_departure_m"] or 0.0) for r in res)
+        lat = max(r["aes"]["max_lateral_displacement_m"] for r in res)
+        steered = sum(r["aes"]["intervention"].startswith("steer") for r in res)
         lines.append(
-            f"| {sid} | {len(res)} | {sum(r['aes']['verdict'] == 'pass' for r in res)} | {dep:.2f} | "
+            f"| {sid} | {len(res)} | {sum(r['aes']['verdict'] == 'pass' for r in res)} | {steered} | {lat:.2f} | "
             f"{sum(r['aeb_only']['verdict'] == 'pass' for r in res)} |"
         )
     lines.append("")
     return "\n".join(lines)
 
 
+def short_range_section(progress: bool) -> str:
+    lines = [
+        "## Where braking is too late: the steering tests with a short sensor range\n",
+        "At the protocol's speeds the ideal 80 m sensor lets both cars stop, so the tables above never "
+        "show the steering function. Here the same points run with the sensor's range cut "
+        "(`ncap.run(plan, replace={\"sensor.range_m\": R})`), the case an AES exists for. A cell counts "
+        "points; *avoided*: no contact; *worse*: an AES impact faster than the AEB-only car's.\n",
+        "| sensor range, m | drivable space | scenario | points | AEB-only avoided | AES avoided | AES steered "
+        "| AES worse | AES largest lane departure, m |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for range_m in SHORT_SENSOR_RANGES_M:
+        for surface, tol in (("in lane", ncap.DEFAULT_IN_LANE_TOLERANCE_M), ("open surface", None)):
+            results = _run(f"range {range_m:g} m, {surface}", progress, in_lane_tolerance_m=tol,
+                           replace={"sensor.range_m": range_m})
+            for sid, res in by_scenario(results).items():
+                worse = 0
+                for r in res:
+                    a, b = r["aes"], r["aeb_only"]
+                    if a["collision"] and (not b["collision"] or (a["impact_speed_kph"] or 0.0) > (b["impact_speed_kph"] or 0.0) + 1e-9):
+                        worse += 1
+                dep = "–" if tol is None else f"{max((r['aes']['lane_departure_m'] or 0.0) for r in res):.2f}"
+                lines.append(
+                    f"| {range_m:g} | {surface} | {sid} | {len(res)} | "
+                    f"{sum(not r['aeb_only']['collision'] for r in res)} | {sum(not r['aes']['collision'] for r in res)} | "
+                    f"{sum(r['aes']['intervention'].startswith('steer') for r in res)} | {worse} | {dep} |"
+                )
+    lines.append(
+        "\nWithin the lane these points leave no room to steer: the band is the 3.5 m lane plus 0.3 m, so the "
+        "centre of a 1.8 m car may move at most 2.05 − 0.91 ≈ 1.15 m off the lane centre, and passing a 0.5 m "
+        "pedestrian in the middle of the lane (CPLA and CBLA at 50 %) takes 0.25 + 0.91 = 1.16 m plus the lateral "
+        "margin; the car target at 50 % overlap (CCRs) takes 1.8 m. There the AES system brakes, as it should. "
+        "Offset impact locations (the extended range's 25 % and 75 %) leave room on one side.\n"
+    )
+    return "\n".join(lines)
+
+
 GAPS = """## Honest gaps
 
-- **The AES does not yet brake as a fallback.** Where it does not steer it
-  does nothing, so at low speeds and in the crossing tests it hits at the
-  test speed while the AEB-only car stops. The safety function that makes
-  the AES system brake is being built in parallel; re-run
-  `scripts/make_ncap.py` when it lands.
-- **In-lane evasion is not enforced by default.** The protocol's
-  emergency-steering assessment expects the evasion to stay near the car's
-  own lane; by default the AES may use the whole 30 m band of the open test
-  surface (the report gives its largest lateral displacement).
-  `aes ncap --in-lane TOL_M` limits the steering tests to the lane; the
-  tolerance we use (0.3 m) is ours, not checked against the protocol, and
-  the AES's path set (lane-change-sized offsets) finds no in-lane evasion
-  (table above).
+- **In-lane evasions are rare.** The AES's evasive paths scale their
+  heading and their curvature room together (the paper's sampling,
+  `crates/aes-core/src/planner/mod.rs`), so a late evasion that must be
+  sharp is also wide: on the open surface it moves the car several metres
+  (table above) where about 1.4 m would clear a pedestrian. A path family
+  with full curvature room and a small heading would evade within the lane
+  where the lane leaves room (offset impact locations); until then the
+  in-lane steering tests are won or lost by the AES system's braking.
+- **The in-lane tolerance is ours** (0.3 m beyond each line, above), not
+  checked against the CA-FC protocol's steering section.
 - **Junction and turning scenarios** (CBNA, CBNAO, CBFA on the X-intersection,
   CCFtap / CMFtap, CCCscp / CMCscp, CPTA), the head-on lane change (CCFhol)
   and the reversing tests (CPRA) are refused: the simulator's road is a
@@ -304,7 +349,8 @@ def main() -> int:
         'braking reference.'
     )
     if "2026" in protocols:
-        sections.append(in_lane_section(IN_LANE_TOLERANCE_M, progress=not args.quiet))
+        sections.append(open_surface_section(progress=not args.quiet))
+        sections.append(short_range_section(progress=not args.quiet))
     text = TEMPLATE_HEAD.format(commit=_git_commit(), state_note=state) + "\n".join(sections) + "\n" + GAPS
     (out / "ncap.md").write_text(text, encoding="utf-8")
     print(f"wrote {out / 'ncap.md'}", file=sys.stderr)

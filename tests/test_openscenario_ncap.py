@@ -55,6 +55,8 @@ def test_smoke_run_a_few_points() -> None:
     # At 20 km/h the AEB-only car (11 m/s^2 after a 0.3 s ramp) stops well
     # short of the stationary car it sees from 5 s away.
     assert r.aeb["collision"] is False and r.aeb["verdict"] == "pass" and r.aeb["intervention"] == "brake"
+    # The AES system's own emergency braking stops it too, and the report says so.
+    assert r.aes["collision"] is False and r.aes["intervention"] == "brake" and r.aes["max_deceleration_mps2"] > 5.0
     for out in (r.aes, r.aeb):
         assert out["verdict"] == ncap.grade(out["collision"], 20.0, out["impact_speed_kph"], True)
         if out["collision"]:
@@ -73,6 +75,7 @@ def test_cli_ncap_json_and_out(tmp_path, capsys) -> None:  # type: ignore[no-unt
     assert main(["ncap", "--scenario", "CBLA", "--json", "--out", str(out)]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["protocol"] == "2026"
+    assert doc["in_lane_tolerance_m"] == ncap.DEFAULT_IN_LANE_TOLERANCE_M
     assert len(doc["results"]) == 5  # 20..60 km/h
     assert {r["scenario"] for r in doc["results"]} == {"CBLA"}
     first = doc["results"][0]
@@ -107,11 +110,11 @@ def test_cli_simulate_xosc_with_params(capsys) -> None:  # type: ignore[no-untyp
     assert "--param applies to .xosc" in capsys.readouterr().err
 
 
-def test_in_lane_option_limits_the_steering_tests_to_the_lane() -> None:
+def test_steering_tests_run_within_the_lane_by_default() -> None:
     p = ncap.plan("2026", ["CCRs"])
     pt = next(x for x in p.supported[0].points if x.parameters["Ego_speed_kph"] == "50" and x.parameters["ImpactLocation"] == "100")
-    free = ncap.run_point("CCRs", pt, steering=True)
-    lane = ncap.run_point("CCRs", pt, steering=True, in_lane_tolerance_m=0.3)
+    lane = ncap.run_point("CCRs", pt, steering=True)
+    free = ncap.run_point("CCRs", pt, steering=True, in_lane_tolerance_m=None)
     assert free.aes["lane_departure_m"] is None
     assert lane.aes["lane_departure_m"] is not None
     # Within the band the car's body never leaves it by more than the path-tracking error.
@@ -120,3 +123,51 @@ def test_in_lane_option_limits_the_steering_tests_to_the_lane() -> None:
     assert lane.aeb["collision"] == free.aeb["collision"]
     with pytest.raises(ValueError, match="in_lane_tolerance_m"):
         ncap.run_point("CCRs", pt, steering=True, in_lane_tolerance_m=-1.0)
+    with pytest.raises(TypeError, match="in_lane_tolerance_m"):
+        ncap.run_point("CCRs", pt, steering=True, in_lane_tolerance_m="wide")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("range_m", [10.0, 12.0])
+def test_in_lane_steering_test_where_braking_is_too_late(range_m: float) -> None:
+    # The longitudinal pedestrian at 50 %, 60 km/h, seen only 10-12 m ahead: the AEB-only
+    # car cannot stop. On the open surface the AES system evades; within the
+    # lane (a 0.5 m pedestrian in the middle of a 3.5 m lane leaves no room
+    # for a 1.8 m car) it must not steer out of the band, and it still ends
+    # no worse than the AEB-only car.
+    p = ncap.plan("2026", ["CPLA"])
+    pt = next(x for x in p.supported[0].points
+              if x.parameters["Ego_speed_kph"] == "60" and x.parameters["ImpactLocation"] == "50")
+    short = {"sensor.range_m": range_m}
+    lane = ncap.run_point("CPLA", pt, steering=True, replace=short)
+    free = ncap.run_point("CPLA", pt, steering=True, in_lane_tolerance_m=None, replace=short)
+    assert lane.aeb["collision"] is True and free.aeb == lane.aeb
+    assert lane.aes["lane_departure_m"] <= 0.05
+    assert lane.aes["max_lateral_displacement_m"] <= 0.5 * ncap.IN_LANE_WIDTH_M + ncap.DEFAULT_IN_LANE_TOLERANCE_M
+    if lane.aes["collision"]:
+        assert lane.aes["impact_speed_kph"] <= lane.aeb["impact_speed_kph"] + 1e-9
+    assert lane.aes["intervention"] in ("brake", "steer+brake", "steer")
+    assert free.aes["collision"] is False and free.aes["intervention"].startswith("steer")
+    assert free.aes["max_lateral_displacement_m"] > 0.5 * ncap.IN_LANE_WIDTH_M
+
+
+@pytest.mark.parametrize(
+    ("metrics", "word"),
+    [
+        ({"activated": False, "interventions": []}, "none"),
+        ({"activated": False, "interventions": ["warning"]}, "none"),
+        ({"activated": False, "interventions": ["warning", "braking"], "max_deceleration_mps2": 10.5}, "brake"),
+        ({"activated": True, "evasion_side": "left", "interventions": ["evading"], "max_deceleration_mps2": 0.0}, "steer"),
+        ({"activated": True, "evasion_side": "left", "interventions": ["evading_with_braking"]}, "steer+brake"),
+        ({"activated": True, "evasion_side": "right", "interventions": ["braking", "evading"]}, "steer+brake"),
+        ({"activated": True, "evasion_side": None, "interventions": ["braking"]}, "brake"),
+    ],
+)
+def test_intervention_counts_both_branches_of_the_aes_system(metrics: dict, word: str) -> None:  # type: ignore[type-arg]
+    assert ncap._intervention(metrics, "aes") == word
+
+
+def test_cli_ncap_open_surface_and_in_lane_are_exclusive(capsys) -> None:  # type: ignore[no-untyped-def]
+    assert main(["ncap", "--scenario", "CBLA", "--in-lane", "0.2", "--open-surface"]) == 2
+    assert "--open-surface" in capsys.readouterr().err
+    assert main(["ncap", "--scenario", "CBLA", "--in-lane", "9", "--no-progress"]) == 2
+    assert "--in-lane" in capsys.readouterr().err

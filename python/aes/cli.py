@@ -724,12 +724,18 @@ def _add_ncap_parser(subparsers: Any) -> None:
     p.add_argument("--scenario", nargs="+", metavar="ID", help="only these scenarios (e.g. CPLA CCRs)")
     p.add_argument("--json", action="store_true", help="print one JSON document instead of tables")
     p.add_argument("--out", metavar="DIR", help="write results.json and results.csv (and grids.png) to DIR")
-    p.add_argument(
+    lane = p.add_mutually_exclusive_group()
+    lane.add_argument(
         "--in-lane",
         type=float,
         metavar="TOL_M",
-        help="steering tests (CPLA, CBLA, CCRs): limit the drivable space to the ego's 3.5 m lane widened by "
-        "TOL_M on each side, and report the lane departure (default: the open test surface)",
+        help="steering tests (CPLA, CBLA, CCRs): the drivable space is the ego's lane widened by TOL_M beyond "
+        "each lane line; the lane departure is reported (default 0.3: docs/ncap.md)",
+    )
+    lane.add_argument(
+        "--open-surface",
+        action="store_true",
+        help="steering tests on the file's whole test surface instead of within the lane (the default before the in-lane rule)",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
     p.set_defaults(func=_cmd_ncap)
@@ -754,11 +760,12 @@ def _cmd_ncap(args: argparse.Namespace) -> int:
         raise
     if args.in_lane is not None and not 0.0 <= args.in_lane <= 3.5:
         raise _UsageError("aes ncap", f"--in-lane: expected a tolerance in [0, 3.5] m, got {args.in_lane:g}")
-    results = ncap.run(plan, progress=None if args.no_progress or args.json else _progress, in_lane_tolerance_m=args.in_lane)
+    tolerance_m = None if args.open_surface else (ncap.DEFAULT_IN_LANE_TOLERANCE_M if args.in_lane is None else args.in_lane)
+    results = ncap.run(plan, progress=None if args.no_progress or args.json else _progress, in_lane_tolerance_m=tolerance_m)
     document = {
         "protocol": args.protocol,
         "range": args.range,
-        "in_lane_tolerance_m": args.in_lane,
+        "in_lane_tolerance_m": tolerance_m,
         "results": [r.to_dict() for r in results],
         "summary": ncap.summary(results),
         "unsupported": [

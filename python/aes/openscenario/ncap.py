@@ -14,14 +14,18 @@ Grading (our reading of the protocols; ``docs/ncap.md`` explains it):
 * ``pass`` means avoided. Where the protocol scores emergency steering
   (``STEERING_SCENARIOS``) only avoidance counts (``fail`` otherwise);
   in the AEB scenarios an impact with a speed reduction of at least
-  ``PARTIAL_MIN_REDUCTION_KPH`` is ``partial`` and otherwise ``fail``.
+  ``PARTIAL_MIN_REDUCTION_KPH`` is ``partial`` and otherwise ``fail``;
+* the steering tests run within the ego's lane: the drivable space is the
+  lane widened by ``DEFAULT_IN_LANE_TOLERANCE_M`` beyond each line (an
+  evasion must stay close to the car's own lane), unless the caller asks
+  for the open test surface (``in_lane_tolerance_m=None``).
 """
 
 from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -31,6 +35,7 @@ from aes.openscenario.xosc import import_scenario
 
 __all__ = [
     "DATA_DIR",
+    "DEFAULT_IN_LANE_TOLERANCE_M",
     "PROTOCOLS",
     "STEERING_SCENARIOS",
     "Plan",
@@ -149,13 +154,23 @@ def plan(protocol: str = "2026", scenarios: Iterable[str] | None = None, *, rang
 
 
 def _intervention(metrics: dict[str, Any], controller: str) -> str:
+    """What the car did: ``none``, ``brake``, ``steer`` or ``steer+brake``.
+
+    For the AES system both of its branches count: the evasion (a steering
+    manoeuvre: ``activated`` with an evasion side) and the emergency braking
+    of its safety function (``interventions`` holds ``braking`` or
+    ``evading_with_braking``). A warning alone is ``none``: it moves
+    nothing."""
     if controller == "aeb":
         return "brake" if metrics.get("aeb_baseline_activation_time_s") is not None else "none"
-    if not metrics.get("activated"):
-        return "none"
-    steer = metrics.get("evasion_side") is not None
-    brake = (metrics.get("max_deceleration_mps2") or 0.0) > 1.0
-    return "steer+brake" if steer and brake else ("steer" if steer else "brake")
+    branches = set(metrics.get("interventions") or ())
+    steer = bool(metrics.get("activated")) and metrics.get("evasion_side") is not None
+    steer = steer or bool(branches & {"evading", "evading_with_braking"})
+    brake = bool(branches & {"braking", "evading_with_braking"})
+    brake = brake or (steer and (metrics.get("max_deceleration_mps2") or 0.0) > 1.0)
+    if steer:
+        return "steer+brake" if brake else "steer"
+    return "brake" if brake else "none"
 
 
 def grade(collision: bool, test_speed_kph: float, impact_speed_kph: float | None, steering: bool) -> str:
@@ -200,30 +215,51 @@ def _outcome(collision: bool, impact_mps: float | None, min_distance: float | No
     }
 
 
-#: The nominal lane of the in-lane steering option, m.
+#: The lane width of the in-lane steering tests where the road gives none, m.
 IN_LANE_WIDTH_M = 3.5
+#: How far beyond each line of its lane the car's body may go in the
+#: steering tests (CPLA, CBLA, CCRs), m: the default of :func:`run_point`,
+#: :func:`run` and ``aes ncap``. The protocol expects an emergency-steering
+#: evasion to stay close to the car's own lane; this number is ours (the
+#: 0.3 m beyond the line that Euro NCAP's lane-support tests allow, as we
+#: read them), not quoted from the CA-FC protocol's steering section.
+DEFAULT_IN_LANE_TOLERANCE_M = 0.3
 
 
-def run_point(scenario_id: str, point: TestPoint, *, steering: bool, in_lane_tolerance_m: float | None = None) -> PointResult:
+def run_point(scenario_id: str, point: TestPoint, *, steering: bool,
+              in_lane_tolerance_m: float | None = DEFAULT_IN_LANE_TOLERANCE_M,
+              replace: Mapping[str, Any] | None = None) -> PointResult:
     """Runs one test point with the AES system and the AEB-only baseline.
 
-    With ``in_lane_tolerance_m`` (steering tests only) the drivable space is
-    the ego's 3.5 m lane widened by the tolerance on each side, and
-    ``lane_departure_m`` reports how far the car's body left that band."""
+    In the steering tests (``steering``) the drivable space is the ego's
+    lane (the road's ``lane_width_m``, else :data:`IN_LANE_WIDTH_M`, centred
+    on the ego's start) widened by ``in_lane_tolerance_m`` on each side, and
+    ``lane_departure_m`` reports how far the car's body left that band.
+    ``in_lane_tolerance_m=None``: the open test surface of the file (the
+    AES may evade anywhere on it; ``lane_departure_m`` is None).
+
+    ``replace``: scenario field paths set on the imported scenario before it
+    runs (:meth:`aes.Scenario.replace`, e.g. ``{"sensor.range_m": 12.0}``
+    to see what the steering function does where braking is too late)."""
     from aes._core import Scenario
     from aes.simulation import simulate
 
     imp = import_scenario(point.scenario_file, point.parameters)
     if in_lane_tolerance_m is not None and steering:
+        if isinstance(in_lane_tolerance_m, bool) or not isinstance(in_lane_tolerance_m, (int, float)):
+            raise TypeError(f"in_lane_tolerance_m: expected a number of metres or None, got {in_lane_tolerance_m!r}")
         if not (0.0 <= in_lane_tolerance_m <= 3.5):
             raise ValueError(f"in_lane_tolerance_m: expected a value in [0, 3.5] m, got {in_lane_tolerance_m!r}")
         centre = imp.document["ego"]["lateral_offset_m"]
-        half = 0.5 * IN_LANE_WIDTH_M + in_lane_tolerance_m
+        lane_width_m = float(imp.document["road"].get("lane_width_m", IN_LANE_WIDTH_M))
+        half = 0.5 * lane_width_m + in_lane_tolerance_m
         imp.document["road"]["left_edge_m"] = centre + half
         imp.document["road"]["right_edge_m"] = centre - half
         scenario = Scenario.from_toml_str(imp.toml(), file=imp.path)
     else:
         scenario = imp.scenario()
+    if replace:
+        scenario = scenario.replace(dict(replace))
     result = simulate(scenario)
     m = result.metrics()
     test_kph = float(imp.parameters.get("Ego_speed_kph", result.scenario.ego_speed_mps * 3.6))
@@ -245,14 +281,17 @@ def run_point(scenario_id: str, point: TestPoint, *, steering: bool, in_lane_tol
 
 
 def run(p: Plan, progress: Callable[[int, int, str], None] | None = None, *,
-        in_lane_tolerance_m: float | None = None) -> list[PointResult]:
-    """Runs every point of the supported scenarios of plan ``p``."""
+        in_lane_tolerance_m: float | None = DEFAULT_IN_LANE_TOLERANCE_M,
+        replace: Mapping[str, Any] | None = None) -> list[PointResult]:
+    """Runs every point of the supported scenarios of plan ``p`` (the
+    steering tests within their lane; ``replace`` as in :func:`run_point`)."""
     todo = [(s, pt) for s in p.supported for pt in s.points]
     results = []
     for i, (s, pt) in enumerate(todo):
         if progress is not None:
             progress(i, len(todo), f"{s.scenario_id} {short_label(pt.parameters)}")
-        results.append(run_point(s.scenario_id, pt, steering=s.steering, in_lane_tolerance_m=in_lane_tolerance_m))
+        results.append(run_point(s.scenario_id, pt, steering=s.steering, in_lane_tolerance_m=in_lane_tolerance_m,
+                                 replace=replace))
     if progress is not None:
         progress(len(todo), len(todo), "done")
     return results
