@@ -299,14 +299,16 @@ def short_range_section(progress: bool) -> str:
 
 GAPS = """## Honest gaps
 
-- **In-lane evasions are rare.** The AES's evasive paths scale their
-  heading and their curvature room together (the paper's sampling,
-  `crates/aes-core/src/planner/mod.rs`), so a late evasion that must be
-  sharp is also wide: on the open surface it moves the car several metres
-  (table above) where about 1.4 m would clear a pedestrian. A path family
-  with full curvature room and a small heading would evade within the lane
-  where the lane leaves room (offset impact locations); until then the
-  in-lane steering tests are won or lost by the AES system's braking.
+- **Wide late evasions.** Where the lane leaves room (the extended range's
+  offset impact locations, CPLA 10 % and CCRs −25 % / 125 % at 50-60 km/h
+  with 10 m of sight) the AES does evade within the lane (0.7-0.9 m of
+  lateral travel); on the open surface a late evasion moves the car several
+  metres (8.6 m for CPLA at 60 km/h with 12 m of sight) where about 1.4 m
+  would clear the pedestrian: the paths that clear in time are the set's
+  widest (the paper's sampling scales heading and curvature room together,
+  `crates/aes-core/src/planner/mod.rs`). A smaller largest heading alone
+  does not help (tried: 0.1 and 0.06 rad lose the CPLA 10 % evasion); a path
+  family that clears as early with less lateral travel is open.
 - **The in-lane tolerance is ours** (0.3 m beyond each line, above), not
   checked against the CA-FC protocol's steering section.
 - **Junction and turning scenarios** (CBNA, CBNAO, CBFA on the X-intersection,
