@@ -408,7 +408,7 @@ class EgoState:
         """
     def __repr__(self) -> builtins.str: ...
     def __new__(cls, *, x_m: builtins.float, y_m: builtins.float, heading_rad: builtins.float, speed_mps: builtins.float, yaw_rate_radps: builtins.float, accel_x_mps2: builtins.float = 0.0, accel_y_mps2: builtins.float = 0.0, lateral_velocity_mps: builtins.float = 0.0) -> EgoState: ...
-    def __getnewargs_ex__(self) -> tuple[tuple, dict]:
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, typing.Any]]:
         r"""
         Pickle support.
         """
@@ -1400,7 +1400,7 @@ class Target:
                 100 m/s, size above 500 m, ...: the message names the
                 field), whose prediction is not defined.
         """
-    def __getnewargs_ex__(self) -> tuple[tuple, dict]:
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, typing.Any]]:
         r"""
         Pickle support: rebuilt (and re-validated) from its keywords.
         """
@@ -1707,15 +1707,15 @@ class Tuning:
         r"""
         Writes every field to a TOML file; ``from_toml`` reads it back exactly.
         """
+    def lateral_accel_threshold_at(self, speed_mps: builtins.float) -> builtins.float:
+        r"""
+        a_y,threshold(v), m/s²: linear in the table, constant beyond its ends.
+        """
     def __hash__(self) -> builtins.int: ...
     def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, typing.Any]]:
         r"""
         Pickle support: `Tuning.__new__(**self.to_dict())` rebuilds (and
         re-validates) the value.
-        """
-    def lateral_accel_threshold_at(self, speed_mps: builtins.float) -> builtins.float:
-        r"""
-        a_y,threshold(v), m/s²: linear in the table, constant beyond its ends.
         """
     def __new__(cls, *, prebrake_time_s: builtins.float = 0.2, use_prebraking: builtins.bool = False, max_heading_rad: builtins.float = 0.2, max_curvature_rate_per_m_s: builtins.float = 0.2, counter_steer_ratio: builtins.float = 0.8, paths_per_side: builtins.int = 10, stabilisation_time_s: builtins.float = 1.0, presample_dt_s: builtins.float = 0.005, lateral_margin_m: builtins.float = 0.1, extra_offset: builtins.bool = True, min_speed_mps: builtins.float = 2.0, lateral_accel_threshold: typing.Sequence[tuple[builtins.float, builtins.float]] = [(10.0, 9.0), (20.0, 8.0), (40.0, 6.0)], max_friction_utilisation: builtins.float = 0.8, coarse_dt_s: builtins.float = 0.1, fine_dt_s: builtins.float = 0.01, safety_margin_m: builtins.float = 0.1, cost_weight_lateral_accel: builtins.float = 1.0, cost_weight_longitudinal_accel: builtins.float = 0.5, cost_weight_proximity: builtins.float = 5.0, proximity_reference_distance_m: builtins.float = 1.0, post_manoeuvre_horizon_s: builtins.float = 2.0, tte_factor: builtins.float = 0.5, trigger_margin_s: builtins.float = 0.1, warning_time_s: builtins.float = 0.6, max_target_range_m: builtins.float = 100.0, handback_lateral_drift_m: builtins.float = 0.5, stabilisation_decel_mps2: builtins.float = 4.0, controller_poles_per_s: tuple[builtins.float, builtins.float] = (-4.0, -5.0), brake_split_front: builtins.float = 0.6, combined_brake_share: builtins.float = 0.5, intervention_policy: builtins.str = 'brake_first', brake_margin_s: builtins.float = 0.2, brake_release_time_s: builtins.float = 1.0, target_heading_uncertainty_rad: builtins.float = 0.05, tracking_lag_s: builtins.float = 0.225) -> Tuning: ...
     def replace(self, *, prebrake_time_s: builtins.float = ..., use_prebraking: builtins.bool = ..., max_heading_rad: builtins.float = ..., max_curvature_rate_per_m_s: builtins.float = ..., counter_steer_ratio: builtins.float = ..., paths_per_side: builtins.int = ..., stabilisation_time_s: builtins.float = ..., presample_dt_s: builtins.float = ..., lateral_margin_m: builtins.float = ..., extra_offset: builtins.bool = ..., min_speed_mps: builtins.float = ..., lateral_accel_threshold: typing.Sequence[tuple[builtins.float, builtins.float]] = ..., max_friction_utilisation: builtins.float = ..., coarse_dt_s: builtins.float = ..., fine_dt_s: builtins.float = ..., safety_margin_m: builtins.float = ..., cost_weight_lateral_accel: builtins.float = ..., cost_weight_longitudinal_accel: builtins.float = ..., cost_weight_proximity: builtins.float = ..., proximity_reference_distance_m: builtins.float = ..., post_manoeuvre_horizon_s: builtins.float = ..., tte_factor: builtins.float = ..., trigger_margin_s: builtins.float = ..., warning_time_s: builtins.float = ..., max_target_range_m: builtins.float = ..., handback_lateral_drift_m: builtins.float = ..., stabilisation_decel_mps2: builtins.float = ..., controller_poles_per_s: tuple[builtins.float, builtins.float] = ..., brake_split_front: builtins.float = ..., combined_brake_share: builtins.float = ..., intervention_policy: builtins.str = ..., brake_margin_s: builtins.float = ..., brake_release_time_s: builtins.float = ..., target_heading_uncertainty_rad: builtins.float = ..., tracking_lag_s: builtins.float = ...) -> Tuning:

@@ -7,6 +7,7 @@ use aes_core::capability::{
 use aes_core::{Tuning, Vehicle};
 use pyo3::prelude::*;
 
+use crate::config::Arg;
 use crate::convert;
 use crate::error::{core_error, input_error};
 use crate::record::py_record;
@@ -124,12 +125,8 @@ py_record! {
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn capabilities(
-    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
-    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
-    vehicle: Vehicle,
-    #[pyo3(from_py_with = crate::tuning::tuning_arg)]
-    #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
-    tuning: Tuning,
+    vehicle: Arg<Vehicle>,
+    tuning: Arg<Tuning>,
     #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
     #[pyo3(from_py_with = convert::accel_x_mps2)] accel_x_mps2: f64,
     #[pyo3(from_py_with = convert::mu_front)] mu_front: f64,

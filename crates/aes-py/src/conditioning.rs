@@ -9,11 +9,9 @@
 
 use aes_core::conditioning::{PlausibilityLimits, TimeGapPolicy};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
 
-use crate::config::{apply_keywords, section_arg};
+use crate::config::section_arg;
 use crate::convert::real;
-use crate::error::core_error;
 use crate::record::py_record;
 
 /// Compile-time reminder: adding a field to a section breaks this
@@ -54,7 +52,13 @@ py_record! {
         pub inner: PlausibilityLimits,
     }
     name = "PlausibilityLimits";
-    keywords(defaults = PyPlausibilityLimits::standard());
+    keywords(defaults = PyPlausibilityLimits::standard(), validate = PlausibilityLimits::validate);
+    value {
+        eq; hash;
+        /// Pickle support: `PlausibilityLimits.__new__(**self.to_dict())`
+        /// rebuilds (and re-validates) the value.
+        pickle;
+    }
     fields(s, py) {
         /// Largest target speed, m/s, in (0, 100].
         max_target_speed_mps: f64 = s.inner.max_target_speed_mps => real;
@@ -70,13 +74,6 @@ py_record! {
         max_heading_rad: f64 = s.inner.max_heading_rad => real;
     }
     methods {
-        #[new]
-        #[pyo3(signature = (**fields), text_signature = None)]
-        #[gen_stub(skip)]
-        fn new(fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-            Self::with_keywords(&PlausibilityLimits::standard(), fields)
-        }
-
         /// The standard limits: the hard bounds of the core's maths.
         #[staticmethod]
         fn standard() -> Self {
@@ -84,53 +81,6 @@ py_record! {
                 inner: PlausibilityLimits::standard(),
             }
         }
-
-        #[pyo3(signature = (**changes))]
-        #[gen_stub(skip)]
-        fn replace(&self, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-            Self::with_keywords(&self.inner, changes)
-        }
-
-        #[gen_stub(skip)]
-        fn __eq__(
-            &self,
-            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
-        ) -> bool {
-            other.cast::<Self>().is_ok_and(|o| self == o.get())
-        }
-
-        fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
-            self.field_hash(py)
-        }
-
-        /// Pickle support: `PlausibilityLimits.__new__(**self.to_dict())`
-        /// rebuilds (and re-validates) the value.
-        #[gen_stub(override_return_type(type_repr = "tuple[tuple[()], dict[str, typing.Any]]", imports = ("typing",)))]
-        fn __getnewargs_ex__<'py>(
-            &self,
-            py: Python<'py>,
-        ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-            Ok((PyTuple::empty(py), self.field_dict(py)?))
-        }
-    }
-}
-
-impl PyPlausibilityLimits {
-    /// `base` with the keyword arguments applied, validated.
-    fn with_keywords(
-        base: &PlausibilityLimits,
-        kwargs: Option<&Bound<'_, PyDict>>,
-    ) -> PyResult<Self> {
-        let validate = |p: &PlausibilityLimits| p.validate().map_err(core_error);
-        apply_keywords(
-            "PlausibilityLimits",
-            Self::KEYWORDS,
-            base,
-            kwargs,
-            Self::set_field,
-            validate,
-        )
-        .map(|inner| Self { inner })
     }
 }
 
@@ -151,19 +101,18 @@ py_record! {
         pub inner: TimeGapPolicy,
     }
     name = "TimeGapPolicy";
-    keywords(defaults = PyTimeGapPolicy::standard());
+    keywords(defaults = PyTimeGapPolicy::standard(), validate = TimeGapPolicy::validate);
+    value {
+        eq; hash;
+        /// Pickle support: `TimeGapPolicy.__new__(**self.to_dict())`
+        /// rebuilds (and re-validates) the value.
+        pickle;
+    }
     fields(s, py) {
         /// Largest step between two cycle times that still counts as regular, in cycles of the AES's cycle time, in [1, 1000]: a larger gap (forward or back) is a "jump" (StepOutput.time_issue), which aborts a running manoeuvre.
         max_time_gap_cycles: f64 = s.inner.max_time_gap_cycles => real;
     }
     methods {
-        #[new]
-        #[pyo3(signature = (**fields), text_signature = None)]
-        #[gen_stub(skip)]
-        fn new(fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-            Self::with_keywords(&TimeGapPolicy::standard(), fields)
-        }
-
         /// The standard policy: 10 cycles.
         #[staticmethod]
         fn standard() -> Self {
@@ -171,50 +120,6 @@ py_record! {
                 inner: TimeGapPolicy::standard(),
             }
         }
-
-        #[pyo3(signature = (**changes))]
-        #[gen_stub(skip)]
-        fn replace(&self, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-            Self::with_keywords(&self.inner, changes)
-        }
-
-        #[gen_stub(skip)]
-        fn __eq__(
-            &self,
-            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
-        ) -> bool {
-            other.cast::<Self>().is_ok_and(|o| self == o.get())
-        }
-
-        fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
-            self.field_hash(py)
-        }
-
-        /// Pickle support: `TimeGapPolicy.__new__(**self.to_dict())`
-        /// rebuilds (and re-validates) the value.
-        #[gen_stub(override_return_type(type_repr = "tuple[tuple[()], dict[str, typing.Any]]", imports = ("typing",)))]
-        fn __getnewargs_ex__<'py>(
-            &self,
-            py: Python<'py>,
-        ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-            Ok((PyTuple::empty(py), self.field_dict(py)?))
-        }
-    }
-}
-
-impl PyTimeGapPolicy {
-    /// `base` with the keyword arguments applied, validated.
-    fn with_keywords(base: &TimeGapPolicy, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let validate = |t: &TimeGapPolicy| t.validate().map_err(core_error);
-        apply_keywords(
-            "TimeGapPolicy",
-            Self::KEYWORDS,
-            base,
-            kwargs,
-            Self::set_field,
-            validate,
-        )
-        .map(|inner| Self { inner })
     }
 }
 

@@ -6,12 +6,74 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
+use aes_core::AesError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
-use crate::error::{input_error, io_error, toml_error, type_error, unexpected_keyword};
+use crate::error::{
+    core_error, core_error_in, input_error, io_error, missing_keyword, toml_error, type_error,
+    unexpected_keyword,
+};
+use crate::record::Record;
+
+/// A value that a function parameter of type [`Arg`] extracts with its own
+/// check (whose `TypeError` names the parameter) and shows in the stub as
+/// `STUB`.
+pub trait ArgValue: Sized {
+    /// The parameter's type in the stub.
+    const STUB: &'static str;
+    /// The modules `STUB` names.
+    const STUB_IMPORTS: &'static [&'static str] = &[];
+
+    /// The value of the argument `obj`.
+    ///
+    /// # Errors
+    /// A `TypeError` naming the parameter for an argument of the wrong type.
+    fn from_arg(obj: &Bound<'_, PyAny>) -> PyResult<Self>;
+}
+
+/// A parameter of a `#[pyfunction]` or method: `vehicle: Arg<Vehicle>`
+/// instead of the `#[pyo3(from_py_with = ...)]` and `#[gen_stub(...)]`
+/// attributes of each; dereferences to the value.
+pub struct Arg<T>(pub T);
+
+impl<'a, 'py, T: ArgValue> FromPyObject<'a, 'py> for Arg<T> {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        T::from_arg(&obj).map(Self)
+    }
+}
+
+impl<T> std::ops::Deref for Arg<T> {
+    type Target = T;
+
+    fn deref(&self) -> &T {
+        &self.0
+    }
+}
+
+impl<T: ArgValue> pyo3_stub_gen::PyStubType for Arg<T> {
+    fn type_output() -> pyo3_stub_gen::TypeInfo {
+        pyo3_stub_gen::TypeInfo {
+            name: T::STUB.to_owned(),
+            source_module: None,
+            import: T::STUB_IMPORTS.iter().map(|&m| m.into()).collect(),
+            type_refs: Default::default(),
+        }
+    }
+}
+
+impl ArgValue for PathBuf {
+    const STUB: &'static str = "str | os.PathLike[str]";
+    const STUB_IMPORTS: &'static [&'static str] = &["os"];
+
+    fn from_arg(obj: &Bound<'_, PyAny>) -> PyResult<Self> {
+        path_arg(obj)
+    }
+}
 
 /// A file path argument: `str` or `os.PathLike`.
 ///
@@ -36,29 +98,42 @@ pub fn keyword_items<'py>(
     Ok(items)
 }
 
-/// `base` with the keyword arguments of a call applied one by one by `set`
-/// (the `set_field` of a `py_record!` class: `false` for a name that is no
-/// settable field, a `TypeError` naming `class` and its `keywords`), then
-/// checked by `validate`: the keyword constructor and `replace` of the
-/// configuration classes whose every keyword is optional.
+/// `base` with the keyword arguments of a call applied one by one by the
+/// `set_field` of the `py_record!` class `R` (a `TypeError` naming the class
+/// and its keywords for a name that is no settable field), then, with
+/// `require_all`, every keyword not declared optional checked as given, then
+/// the value checked by `validate`: the keyword constructor and `replace` of
+/// the configuration classes.
 ///
 /// # Errors
-/// `TypeError` for an unknown keyword; the errors of `set` and `validate`.
-pub fn apply_keywords<T: Clone>(
-    class: &str,
-    keywords: &[&str],
-    base: &T,
+/// `TypeError` for an unknown or a missing keyword; the errors of the
+/// field's converter; `validate`'s error as [`core_error`] (naming the field).
+pub fn apply_keywords<R: Record>(
+    base: &R::Inner,
     kwargs: Option<&Bound<'_, PyDict>>,
-    set: impl Fn(&mut T, &str, &Bound<'_, PyAny>) -> PyResult<bool>,
-    validate: impl Fn(&T) -> PyResult<()>,
-) -> PyResult<T> {
+    require_all: bool,
+    validate: impl Fn(&R::Inner) -> Result<(), AesError>,
+) -> PyResult<R::Inner>
+where
+    R::Inner: Clone,
+{
     let mut value = base.clone();
+    let mut given = Vec::new();
     for (name, item) in keyword_items(kwargs)? {
-        if !set(&mut value, &name, &item)? {
-            return Err(unexpected_keyword(class, &name, keywords));
+        if !R::set_field(&mut value, &name, &item)? {
+            return Err(unexpected_keyword(R::NAME, &name, R::KEYWORDS));
+        }
+        given.push(name);
+    }
+    if require_all {
+        if let Some(field) = R::KEYWORDS
+            .iter()
+            .find(|f| !R::OPTIONAL_KEYWORDS.contains(f) && !given.iter().any(|g| g == *f))
+        {
+            return Err(missing_keyword(R::NAME, field));
         }
     }
-    validate(&value)?;
+    validate(&value).map_err(core_error)?;
     Ok(value)
 }
 
@@ -110,6 +185,21 @@ where
 pub fn load_toml<T: DeserializeOwned>(path: &Path) -> PyResult<T> {
     let text = fs::read_to_string(path).map_err(|e| io_error(path, &e))?;
     toml::from_str::<T>(&text).map_err(|e| toml_error(path, &text, &e))
+}
+
+/// Reads a TOML file as [`load_toml`] and checks the value by `validate`
+/// (its error naming the file).
+///
+/// # Errors
+/// As [`load_toml`]; `validate`'s error as an `InputError` naming the field
+/// and the file.
+pub fn load_checked_toml<T: DeserializeOwned>(
+    path: &Path,
+    validate: impl Fn(&T) -> Result<(), AesError>,
+) -> PyResult<T> {
+    let value: T = load_toml(path)?;
+    validate(&value).map_err(|e| core_error_in(e, Some(path)))?;
+    Ok(value)
 }
 
 /// Serialises `value` to TOML (after a `# comment` header) and writes it.

@@ -17,6 +17,7 @@ use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
+use crate::config::Arg;
 use crate::convert;
 use crate::error::{core_error, core_error_renamed, input_error};
 use crate::words;
@@ -62,9 +63,7 @@ fn poles_arg(obj: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
 #[pyo3(signature = (vehicle, *, speed_mps, poles, mode, combined_brake_share = 0.5))]
 pub fn lateral_gains<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
-    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
-    vehicle: Vehicle,
+    vehicle: Arg<Vehicle>,
     #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
     #[pyo3(from_py_with = poles_arg)]
     #[gen_stub(override_type(type_repr = "numpy.typing.ArrayLike", imports = ("numpy.typing",)))]
@@ -99,9 +98,7 @@ pub fn lateral_gains<'py>(
 #[pyfunction]
 #[pyo3(signature = (vehicle, *, speed_mps, curvature_per_m, mode, steering_angle_rad = 0.0))]
 pub fn feedforward(
-    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
-    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
-    vehicle: Vehicle,
+    vehicle: Arg<Vehicle>,
     #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
     #[pyo3(from_py_with = convert::curvature_per_m)] curvature_per_m: f64,
     #[pyo3(from_py_with = mode_arg)]
@@ -150,9 +147,7 @@ fn check_brake_inputs(mu: f64, accel_x_mps2: f64, accel_y_mps2: f64) -> PyResult
 #[pyo3(signature = (vehicle, *, mu = 1.0, accel_x_mps2 = 0.0, accel_y_mps2 = 0.0))]
 pub fn wheel_force_limits<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
-    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
-    vehicle: Vehicle,
+    vehicle: Arg<Vehicle>,
     #[pyo3(from_py_with = convert::mu)] mu: f64,
     #[pyo3(from_py_with = convert::accel_x_mps2)] accel_x_mps2: f64,
     #[pyo3(from_py_with = convert::accel_y_mps2)] accel_y_mps2: f64,
@@ -177,12 +172,8 @@ pub fn wheel_force_limits<'py>(
 #[pyo3(signature = (vehicle, tuning, yaw_moment_nm, *, mu = 1.0, accel_x_mps2 = 0.0, accel_y_mps2 = 0.0))]
 pub fn allocate_brakes<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
-    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
-    vehicle: Vehicle,
-    #[pyo3(from_py_with = crate::tuning::tuning_arg)]
-    #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
-    tuning: Tuning,
+    vehicle: Arg<Vehicle>,
+    tuning: Arg<Tuning>,
     #[pyo3(from_py_with = convert::yaw_moment_nm)] yaw_moment_nm: f64,
     #[pyo3(from_py_with = convert::mu)] mu: f64,
     #[pyo3(from_py_with = convert::accel_x_mps2)] accel_x_mps2: f64,

@@ -199,6 +199,22 @@ pub fn bounded_items<'py>(
     max: usize,
     expected: &str,
 ) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    let too_many = || format!("more than the capacity of {max}");
+    bounded_items_or(field, obj, max, expected, &too_many)
+}
+
+/// As [`bounded_items`], with the message `too_many()` for the item beyond
+/// `max`.
+///
+/// # Errors
+/// As [`bounded_items`].
+pub fn bounded_items_or<'py>(
+    field: &str,
+    obj: &Bound<'py, PyAny>,
+    max: usize,
+    expected: &str,
+    too_many: &dyn Fn() -> String,
+) -> PyResult<Vec<Bound<'py, PyAny>>> {
     use pyo3::types::{PyBytes, PyDict, PyString};
     if obj.is_instance_of::<PyString>()
         || obj.is_instance_of::<PyBytes>()
@@ -212,11 +228,7 @@ pub fn bounded_items<'py>(
     let mut items = Vec::new();
     for item in iter {
         if items.len() >= max {
-            return Err(input_error(
-                field,
-                &format!("more than the capacity of {max}"),
-                None,
-            ));
+            return Err(input_error(field, &too_many(), None));
         }
         items.push(item?);
     }

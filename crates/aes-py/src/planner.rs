@@ -6,6 +6,7 @@ use aes_core::planner::{plan_paths as core_plan_paths, PathSet, PlanInput};
 use aes_core::{Tuning, Vehicle};
 use pyo3::prelude::*;
 
+use crate::config::Arg;
 use crate::convert;
 use crate::error::{core_error, input_error};
 use crate::path::PyPath;
@@ -60,12 +61,8 @@ fn scenario_arg(obj: &Bound<'_, PyAny>) -> PyResult<u8> {
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_paths(
-    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
-    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
-    vehicle: Vehicle,
-    #[pyo3(from_py_with = crate::tuning::tuning_arg)]
-    #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
-    tuning: Tuning,
+    vehicle: Arg<Vehicle>,
+    tuning: Arg<Tuning>,
     #[pyo3(from_py_with = convert::speed_mps)] speed_mps: f64,
     #[pyo3(from_py_with = convert::left_limit_m)] left_limit_m: f64,
     #[pyo3(from_py_with = convert::right_limit_m)] right_limit_m: f64,

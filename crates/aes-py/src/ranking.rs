@@ -12,6 +12,7 @@ use aes_core::target::TargetSet;
 use aes_core::{Tuning, Vehicle};
 use pyo3::prelude::*;
 
+use crate::config::Arg;
 use crate::convert::bounded_items;
 use crate::drivable::drivable_arg;
 use crate::error::type_error;
@@ -33,6 +34,7 @@ py_record! {
         pub inner: StageCounts,
     }
     name = "StageCounts";
+    value { eq; }
     fields(s, py) {
         /// Step 2: the circumscribed circles are disjoint (free).
         circumscribed_free: u32 = s.inner.circumscribed_free;
@@ -47,15 +49,7 @@ py_record! {
         /// All decisions (the sum of the four counts).
         total: u32 = s.inner.total();
     }
-    methods {
-        #[gen_stub(skip)]
-        fn __eq__(
-            &self,
-            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
-        ) -> bool {
-            other.cast::<Self>().is_ok_and(|o| self == o.get())
-        }
-    }
+    methods {}
 }
 
 py_record! {
@@ -135,12 +129,8 @@ fn paths_arg(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Path>> {
 #[pyo3(signature = (vehicle, tuning, paths, targets, drivable))]
 pub fn evaluate_paths(
     py: Python<'_>,
-    #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
-    #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
-    vehicle: Vehicle,
-    #[pyo3(from_py_with = crate::tuning::tuning_arg)]
-    #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
-    tuning: Tuning,
+    vehicle: Arg<Vehicle>,
+    tuning: Arg<Tuning>,
     #[gen_stub(override_type(type_repr = "collections.abc.Iterable[Path]", imports = ("collections.abc",)))]
     paths: &Bound<'_, PyAny>,
     #[gen_stub(override_type(type_repr = "collections.abc.Iterable[Target]", imports = ("collections.abc",)))]

@@ -27,10 +27,25 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 
 /// What the macro generates besides the pymethods, for the shared helpers.
 pub trait Record {
+    /// The Rust value the settable fields are set on (the struct's first
+    /// field).
+    type Inner;
     /// Python class name.
     const NAME: &'static str;
     /// Fields shown by `__repr__`.
     const REPR_FIELDS: &'static [&'static str];
+    /// The settable field names, in declaration order.
+    const KEYWORDS: &'static [&'static str];
+    /// The settable fields a keyword constructor may omit
+    /// (`#[optional = "…"]`), in declaration order.
+    const OPTIONAL_KEYWORDS: &'static [&'static str];
+
+    /// Sets the field `name` of `inner` from a Python value; `false` when
+    /// `name` is no settable field.
+    ///
+    /// # Errors
+    /// The field's converter's `TypeError`/`InputError`, naming the field.
+    fn set_field(inner: &mut Self::Inner, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<bool>;
 }
 
 /// `Name(field=repr(value), ...)` for the `REPR_FIELDS` of `dict`.
@@ -77,11 +92,21 @@ fn hashable<'py>(value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
 /// ```ignore
 /// py_record! {
 ///     /// Class docs.
-///     #[pyclass(name = "Vehicle", module = "aes._core", frozen, eq, hash)]
+///     #[pyclass(name = "Vehicle", module = "aes._core", frozen)]
 ///     #[derive(Clone, PartialEq)]
 ///     pub struct PyVehicle { pub inner: Vehicle }
 ///     name = "Vehicle";
-///     signature = (required);          // or (defaults), or omitted
+///     // Every settable field a keyword of `__new__` (`required`: except the
+///     // `#[optional]` ones, which take the base's value; `defaults`: all
+///     // optional) and of `replace`, on a copy of the base, then validated.
+///     keywords(required = PyVehicle::passenger_car(), validate = Vehicle::validate);
+///     // or, for a class with its own `#[new]`: `replace = all_fields;`
+///     value {
+///         eq;                        // __eq__ by value
+///         hash;                      // __hash__ of the field values
+///         /// Pickle support: ...
+///         pickle;                    // __getnewargs_ex__: (), to_dict()
+///     }
 ///     fields(s, py) {
 ///         /// Total mass m, kg.
 ///         mass_kg: f64 = s.inner.mass_kg => real;
@@ -89,12 +114,12 @@ fn hashable<'py>(value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
 ///         #[optional = "the preset's value"]
 ///         steering_delay_s: f64 = s.inner.steering_delay_s => real;
 ///     }
-///     hidden(s, py) { }
-///     derived(s, py) {
+///     hidden { }
+///     derived {
 ///         /// Wheelbase l = a + b, m.
 ///         wheelbase_m: f64 = s.inner.wheelbase_m();
 ///     }
-///     methods { /* #[new], ... */ }
+///     methods { /* #[staticmethod] passenger_car, from_toml, ... */ }
 /// }
 /// ```
 macro_rules! py_record {
@@ -102,8 +127,9 @@ macro_rules! py_record {
         $(#[$cattr:meta])*
         pub struct $ty:ident { $(pub $sfield:ident : $sty:ty),* $(,)? }
         name = $pyname:literal;
-        $(keywords($kwmode:ident $(= $kwdefault:expr)?);)?
-        $(replace = $replace:ident;)?
+        $(keywords($kwmode:ident $(= $kwdefault:expr)?, validate = $validate:expr);)?
+        $($(#[doc = $rdoc:literal])* replace = $replace:ident;)?
+        $(value { $( $(#[doc = $vdoc:literal])* $vflag:ident; )* })?
         fields($s:ident, $py:ident) {
             $(
                 $(#[doc = $doc:literal])*
@@ -140,8 +166,30 @@ macro_rules! py_record {
         );
 
         impl $crate::record::Record for $ty {
+            type Inner = $crate::record::py_record!(@inner $($sty),*);
             const NAME: &'static str = $pyname;
             const REPR_FIELDS: &'static [&'static str] = &[$(stringify!($name)),*];
+            const KEYWORDS: &'static [&'static str] = &[$($(
+                $crate::record::py_record!(@name $name $set),
+            )?)*];
+            const OPTIONAL_KEYWORDS: &'static [&'static str] = &[$($(
+                $crate::record::py_record!(@optional_name $name $optional),
+            )?)*];
+
+            #[allow(unused_variables)]
+            fn set_field(
+                inner: &mut Self::Inner,
+                name: &str,
+                obj: &Bound<'_, PyAny>,
+            ) -> PyResult<bool> {
+                $($(
+                    if name == stringify!($name) {
+                        inner.$name = $set(stringify!($name), obj)?;
+                        return Ok(true);
+                    }
+                )?)*
+                Ok(false)
+            }
         }
 
         impl $ty {
@@ -160,90 +208,159 @@ macro_rules! py_record {
             fn field_hash(&self, py: Python<'_>) -> PyResult<isize> {
                 $crate::record::hash_values(&self.field_dict(py)?)
             }
+        }
 
-            /// Sets the field `name` of `inner` from a Python value; `false`
-            /// when `name` is no settable field.
-            #[allow(dead_code, unused_variables)]
-            fn set_field(
-                inner: &mut $crate::record::py_record!(@inner $($sty),*),
-                name: &str,
-                obj: &Bound<'_, PyAny>,
-            ) -> PyResult<bool> {
-                $($(
-                    if name == stringify!($name) {
-                        inner.$name = $set(stringify!($name), obj)?;
-                        return Ok(true);
+        $crate::record::py_record!(@methods $ty
+            [
+                $([keywords $kwmode [$($kwdefault)?] [$validate]])?
+                $([replace $replace [$($rdoc)*]])?
+                $($([$vflag [$($vdoc)*]])*)?
+            ]
+            {
+                $(
+                    $(#[doc = $doc])*
+                    #[getter]
+                    $(#[gen_stub(override_return_type(type_repr = $stub, imports = ("typing", "numpy", "numpy.typing")))])?
+                    #[allow(unused_variables)]
+                    fn $name(&self, $py: Python<'_>) -> PyResult<$fty> {
+                        let $s = self;
+                        Ok($get)
                     }
-                )?)*
-                Ok(false)
-            }
+                )*
+                $($(
+                    $(#[doc = $hdoc])*
+                    #[getter]
+                    $(#[gen_stub(override_return_type(type_repr = $hstub, imports = ("typing", "numpy", "numpy.typing")))])?
+                    #[allow(unused_variables)]
+                    fn $hname(&self, $py: Python<'_>) -> PyResult<$hty> {
+                        let $s = self;
+                        Ok($hget)
+                    }
+                )*)?
+                $($(
+                    $(#[doc = $ddoc])*
+                    #[getter]
+                    $(#[gen_stub(override_return_type(type_repr = $dstub, imports = ("typing", "numpy", "numpy.typing")))])?
+                    #[allow(unused_variables)]
+                    fn $dname(&self, $py: Python<'_>) -> PyResult<$dty> {
+                        let $s = self;
+                        Ok($dget)
+                    }
+                )*)?
 
-            /// The settable fields a keyword constructor may omit
-            /// (`#[optional = "…"]`), in declaration order.
-            #[allow(dead_code)]
-            const OPTIONAL_KEYWORDS: &'static [&'static str] = &[$($(
-                $crate::record::py_record!(@optional_name $name $optional),
-            )?)*];
-
-            /// The settable field names, in declaration order.
-            #[allow(dead_code)]
-            const KEYWORDS: &'static [&'static str] = &[$($(
-                $crate::record::py_record!(@name $name $set),
-            )?)*];
-        }
-
-        #[pyo3_stub_gen::derive::gen_stub_pymethods]
-        #[pymethods]
-        impl $ty {
-            $(
-                $(#[doc = $doc])*
-                #[getter]
-                $(#[gen_stub(override_return_type(type_repr = $stub, imports = ("typing", "numpy", "numpy.typing")))])?
-                #[allow(unused_variables)]
-                fn $name(&self, $py: Python<'_>) -> PyResult<$fty> {
-                    let $s = self;
-                    Ok($get)
+                /// The fields as a dict.
+                #[gen_stub(override_return_type(type_repr = "dict[str, typing.Any]", imports = ("typing",)))]
+                #[allow(clippy::wrong_self_convention)]
+                fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+                    self.field_dict(py)
                 }
-            )*
-            $($(
-                $(#[doc = $hdoc])*
-                #[getter]
-                $(#[gen_stub(override_return_type(type_repr = $hstub, imports = ("typing", "numpy", "numpy.typing")))])?
-                #[allow(unused_variables)]
-                fn $hname(&self, $py: Python<'_>) -> PyResult<$hty> {
-                    let $s = self;
-                    Ok($hget)
+
+                fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                    $crate::record::repr_of::<Self>(&self.field_dict(py)?)
                 }
-            )*)?
-            $($(
-                $(#[doc = $ddoc])*
-                #[getter]
-                $(#[gen_stub(override_return_type(type_repr = $dstub, imports = ("typing", "numpy", "numpy.typing")))])?
-                #[allow(unused_variables)]
-                fn $dname(&self, $py: Python<'_>) -> PyResult<$dty> {
-                    let $s = self;
-                    Ok($dget)
-                }
-            )*)?
 
-            /// The fields as a dict.
-            #[gen_stub(override_return_type(type_repr = "dict[str, typing.Any]", imports = ("typing",)))]
-            #[allow(clippy::wrong_self_convention)]
-            fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
-                self.field_dict(py)
+                $($methods)*
             }
-
-            fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-                $crate::record::repr_of::<Self>(&self.field_dict(py)?)
-            }
-
-            $($methods)*
-        }
+        );
     };
 
     (@inner $first:ty $(, $rest:ty)*) => { $first };
     (@name $name:ident $set:path) => { stringify!($name) };
     (@optional_name $name:ident $optional:literal) => { stringify!($name) };
+
+    // The `#[pymethods]` block: the getters and the written methods, then
+    // one method group per item of the declaration (munched one by one).
+    (@methods $ty:ident [] { $($body:tt)* }) => {
+        #[pyo3_stub_gen::derive::gen_stub_pymethods]
+        #[pymethods]
+        impl $ty {
+            $($body)*
+        }
+    };
+    // `keywords(...)`: `__new__(**fields)` on the base, `replace(**changes)`
+    // on the value, both validated.
+    (@methods $ty:ident [[keywords $kwmode:ident [$kwdefault:expr] [$validate:expr]] $($rest:tt)*]
+        { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty [$($rest)*] {
+            $($body)*
+
+            #[new]
+            #[pyo3(signature = (**fields), text_signature = None)]
+            #[gen_stub(skip)]
+            fn new(fields: Option<&Bound<'_, pyo3::types::PyDict>>) -> PyResult<Self> {
+                let base = $kwdefault;
+                let require_all = $crate::record::py_record!(@require_all $kwmode);
+                $crate::config::apply_keywords::<Self>(&base.inner, fields, require_all, $validate)
+                    .map(|inner| Self { inner })
+            }
+
+            #[pyo3(signature = (**changes))]
+            #[gen_stub(skip)]
+            fn replace(&self, changes: Option<&Bound<'_, pyo3::types::PyDict>>) -> PyResult<Self> {
+                $crate::config::apply_keywords::<Self>(&self.inner, changes, false, $validate)
+                    .map(|inner| Self { inner })
+            }
+        });
+    };
+    // `replace = all_fields`: the constructor called with the fields and the
+    // changes as keywords (so it validates them).
+    (@methods $ty:ident [[replace all_fields [$($rdoc:literal)*]] $($rest:tt)*] { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty [$($rest)*] {
+            $($body)*
+
+            $(#[doc = $rdoc])*
+            #[pyo3(signature = (**changes))]
+            #[gen_stub(skip)]
+            fn replace<'py>(
+                slf: &Bound<'py, Self>,
+                changes: Option<&Bound<'py, pyo3::types::PyDict>>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let kwargs = slf.get().field_dict(slf.py())?;
+                if let Some(changes) = changes {
+                    kwargs.update(changes.as_mapping())?;
+                }
+                slf.get_type().call((), Some(&kwargs))
+            }
+        });
+    };
+    (@methods $ty:ident [[eq []] $($rest:tt)*] { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty [$($rest)*] {
+            $($body)*
+
+            #[gen_stub(skip)]
+            fn __eq__(
+                &self,
+                #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
+            ) -> bool {
+                other.cast::<Self>().is_ok_and(|o| self == o.get())
+            }
+        });
+    };
+    (@methods $ty:ident [[hash []] $($rest:tt)*] { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty [$($rest)*] {
+            $($body)*
+
+            fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
+                self.field_hash(py)
+            }
+        });
+    };
+    (@methods $ty:ident [[pickle [$($pdoc:literal)*]] $($rest:tt)*] { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty [$($rest)*] {
+            $($body)*
+
+            $(#[doc = $pdoc])*
+            #[gen_stub(override_return_type(type_repr = "tuple[tuple[()], dict[str, typing.Any]]", imports = ("typing",)))]
+            fn __getnewargs_ex__<'py>(
+                &self,
+                py: Python<'py>,
+            ) -> PyResult<(Bound<'py, pyo3::types::PyTuple>, Bound<'py, pyo3::types::PyDict>)> {
+                Ok((pyo3::types::PyTuple::empty(py), self.field_dict(py)?))
+            }
+        });
+    };
+    (@require_all required) => { true };
+    (@require_all defaults) => { false };
 
     // The struct: without keyword constructor, as written; with one, its
     // docstring starts with the signature (`help()` and `inspect.signature`
@@ -295,90 +412,76 @@ macro_rules! py_record {
     // in every error message itself).
     (@stubs $ty:ident $kwmode:ident $kwdefault:tt $s:ident $py:ident
         $( [$name:ident $fty:ty [$get:expr] $optional:tt $($set:path)?] )*) => {
+        $crate::record::py_record!(@submit $ty [
+            $crate::record::py_record!(@method $ty "__new__" New "" [$($(
+                $crate::record::py_record!(@keyword
+                    $crate::record::py_record!(@name $name $set),
+                    <$fty as pyo3_stub_gen::PyStubType>::type_input,
+                    $crate::record::py_record!(
+                        @default $kwmode $kwdefault $optional $s $py [$fty] [$get]
+                    )
+                ),
+            )?)*]),
+            $crate::record::py_record!(@method $ty "replace" Instance
+                "A validated copy with the given fields changed." [$($(
+                $crate::record::py_record!(@keyword
+                    $crate::record::py_record!(@name $name $set),
+                    <$fty as pyo3_stub_gen::PyStubType>::type_input,
+                    $crate::record::py_record!(@ellipsis)
+                ),
+            )?)*]),
+        ]);
+    };
+    // `replace(**changes)` of a class whose constructor has an explicit
+    // signature: the stub lists every field as an optional keyword.
+    (@replace_stub [] $($rest:tt)*) => {};
+    (@replace_stub [all_fields] $ty:ident $( [$name:ident $fty:ty [$($stub:literal)?]] )*) => {
+        $crate::record::py_record!(@submit $ty [
+            $crate::record::py_record!(@method $ty "replace" Instance
+                "A validated copy with the given fields changed (the constructor's keywords)." [$(
+                $crate::record::py_record!(@keyword
+                    stringify!($name),
+                    $crate::record::py_record!(@type_info [$($stub)?] $fty),
+                    $crate::record::py_record!(@ellipsis)
+                ),
+            )*]),
+        ]);
+    };
+    // One stub registration of extra methods of `$ty`.
+    (@submit $ty:ident [$($method:expr),* $(,)?]) => {
         pyo3_stub_gen::inventory::submit! {
             pyo3_stub_gen::type_info::PyMethodsInfo {
                 struct_id: std::any::TypeId::of::<$ty>,
                 attrs: &[],
                 getters: &[],
                 setters: &[],
-                methods: &[
-                    pyo3_stub_gen::type_info::MethodInfo {
-                        name: "__new__",
-                        parameters: &[$($(
-                            pyo3_stub_gen::type_info::ParameterInfo {
-                                name: $crate::record::py_record!(@name $name $set),
-                                kind: pyo3_stub_gen::type_info::ParameterKind::KeywordOnly,
-                                type_info: <$fty as pyo3_stub_gen::PyStubType>::type_input,
-                                default: $crate::record::py_record!(
-                                    @default $kwmode $kwdefault $optional $s $py [$fty] [$get]
-                                ),
-                            },
-                        )?)*],
-                        r#return: <$ty as pyo3_stub_gen::PyStubType>::type_output,
-                        doc: "",
-                        r#type: pyo3_stub_gen::type_info::MethodType::New,
-                        is_async: false,
-                        deprecated: None,
-                        type_ignored: None,
-                        is_overload: false,
-                    },
-                    pyo3_stub_gen::type_info::MethodInfo {
-                        name: "replace",
-                        parameters: &[$($(
-                            pyo3_stub_gen::type_info::ParameterInfo {
-                                name: $crate::record::py_record!(@name $name $set),
-                                kind: pyo3_stub_gen::type_info::ParameterKind::KeywordOnly,
-                                type_info: <$fty as pyo3_stub_gen::PyStubType>::type_input,
-                                default: $crate::record::py_record!(@ellipsis),
-                            },
-                        )?)*],
-                        r#return: <$ty as pyo3_stub_gen::PyStubType>::type_output,
-                        doc: "A validated copy with the given fields changed.",
-                        r#type: pyo3_stub_gen::type_info::MethodType::Instance,
-                        is_async: false,
-                        deprecated: None,
-                        type_ignored: None,
-                        is_overload: false,
-                    },
-                ],
+                methods: &[$($method),*],
                 file: file!(),
                 line: line!(),
                 column: column!(),
             }
         }
     };
-    // `replace(**changes)` of a class whose constructor has an explicit
-    // signature: the stub lists every field as an optional keyword.
-    (@replace_stub [] $($rest:tt)*) => {};
-    (@replace_stub [all_fields] $ty:ident $( [$name:ident $fty:ty [$($stub:literal)?]] )*) => {
-        pyo3_stub_gen::inventory::submit! {
-            pyo3_stub_gen::type_info::PyMethodsInfo {
-                struct_id: std::any::TypeId::of::<$ty>,
-                attrs: &[],
-                getters: &[],
-                setters: &[],
-                methods: &[pyo3_stub_gen::type_info::MethodInfo {
-                    name: "replace",
-                    parameters: &[$(
-                        pyo3_stub_gen::type_info::ParameterInfo {
-                            name: stringify!($name),
-                            kind: pyo3_stub_gen::type_info::ParameterKind::KeywordOnly,
-                            type_info: $crate::record::py_record!(@type_info [$($stub)?] $fty),
-                            default: $crate::record::py_record!(@ellipsis),
-                        },
-                    )*],
-                    r#return: <$ty as pyo3_stub_gen::PyStubType>::type_output,
-                    doc: "A validated copy with the given fields changed (the constructor's keywords).",
-                    r#type: pyo3_stub_gen::type_info::MethodType::Instance,
-                    is_async: false,
-                    deprecated: None,
-                    type_ignored: None,
-                    is_overload: false,
-                }],
-                file: file!(),
-                line: line!(),
-                column: column!(),
-            }
+    // The stub of one method returning `$ty`, with keyword-only parameters.
+    (@method $ty:ident $name:literal $kind:ident $doc:literal [$($param:expr),* $(,)?]) => {
+        pyo3_stub_gen::type_info::MethodInfo {
+            name: $name,
+            parameters: &[$($param),*],
+            r#return: <$ty as pyo3_stub_gen::PyStubType>::type_output,
+            doc: $doc,
+            r#type: pyo3_stub_gen::type_info::MethodType::$kind,
+            is_async: false,
+            deprecated: None,
+            type_ignored: None,
+            is_overload: false,
+        }
+    };
+    (@keyword $name:expr, $type_info:expr, $default:expr) => {
+        pyo3_stub_gen::type_info::ParameterInfo {
+            name: $name,
+            kind: pyo3_stub_gen::type_info::ParameterKind::KeywordOnly,
+            type_info: $type_info,
+            default: $default,
         }
     };
     (@type_info [] $fty:ty) => { <$fty as pyo3_stub_gen::PyStubType>::type_input };
@@ -399,7 +502,7 @@ macro_rules! py_record {
     (@default $kwmode:ident $kwdefault:tt [$optional:literal] $s:ident $py:ident [$fty:ty] [$get:expr]) => {
         $crate::record::py_record!(@ellipsis)
     };
-    (@default required [] [] $s:ident $py:ident [$fty:ty] [$get:expr]) => {
+    (@default required $kwdefault:tt [] $s:ident $py:ident [$fty:ty] [$get:expr]) => {
         pyo3_stub_gen::type_info::ParameterDefault::None
     };
     (@default defaults [$kwdefault:expr] [] $s:ident $py:ident [$fty:ty] [$get:expr]) => {

@@ -22,7 +22,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyList, PyString, PyTuple};
 
 use crate::conditioning::{PyPlausibilityLimits, PyTimeGapPolicy};
-use crate::config::path_arg;
+use crate::config::Arg;
 use crate::control::mode_arg;
 use crate::error::{input_error, io_error, sim_error, type_error};
 use crate::state_machine::PyStateMachineTiming;
@@ -102,12 +102,8 @@ impl PyScenario {
 
     /// Reads a scenario file (OSError when it cannot be read).
     #[staticmethod]
-    fn from_toml(
-        #[pyo3(from_py_with = path_arg)]
-        #[gen_stub(override_type(type_repr = "str | os.PathLike[str]", imports = ("os",)))]
-        path: PathBuf,
-    ) -> PyResult<Self> {
-        let text = fs::read_to_string(&path).map_err(|e| io_error(&path, &e))?;
+    fn from_toml(path: Arg<PathBuf>) -> PyResult<Self> {
+        let text = fs::read_to_string(&*path).map_err(|e| io_error(&path, &e))?;
         Self::parse(&text, &path.display().to_string(), true)
     }
 

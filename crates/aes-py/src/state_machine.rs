@@ -8,12 +8,11 @@
 //! `MAX_TIMER_TICKS` cycles long).
 
 use aes_core::state_machine::StateMachineTiming;
+use aes_core::AesError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
 
-use crate::config::{apply_keywords, section_arg};
+use crate::config::section_arg;
 use crate::convert::real;
-use crate::error::core_error;
 use crate::record::py_record;
 
 /// Compile-time reminder: adding a field to [`StateMachineTiming`] breaks
@@ -29,8 +28,8 @@ fn all_fields_are_bound(t: &StateMachineTiming) {
 
 /// Checks the timers on their own: their ranges, at the longest cycle
 /// (1 s), where no timer can exceed the tick limit.
-fn validate(timing: &StateMachineTiming) -> PyResult<()> {
-    timing.at_cycle(1.0).validate().map_err(core_error)
+fn validate(timing: &StateMachineTiming) -> Result<(), AesError> {
+    timing.at_cycle(1.0).validate()
 }
 
 py_record! {
@@ -50,7 +49,13 @@ py_record! {
         pub inner: StateMachineTiming,
     }
     name = "StateMachineTiming";
-    keywords(defaults = PyStateMachineTiming::standard());
+    keywords(defaults = PyStateMachineTiming::standard(), validate = validate);
+    value {
+        eq; hash;
+        /// Pickle support: `StateMachineTiming.__new__(**self.to_dict())`
+        /// rebuilds (and re-validates) the value.
+        pickle;
+    }
     fields(s, py) {
         /// How long Aborted is shown before the AES re-initialises to Standby, s, in [0, 60]: max(1, round(abort_hold_s / cycle_dt_s)) cycles.
         abort_hold_s: f64 = s.inner.abort_hold_s => real;
@@ -58,13 +63,6 @@ py_record! {
         perception_loss_tolerance_s: f64 = s.inner.perception_loss_tolerance_s => real;
     }
     methods {
-        #[new]
-        #[pyo3(signature = (**fields), text_signature = None)]
-        #[gen_stub(skip)]
-        fn new(fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-            Self::with_keywords(&StateMachineTiming::standard(), fields)
-        }
-
         /// The standard timing: Aborted shown for 1 s, perception losses up
         /// to 0.3 s bridged.
         #[staticmethod]
@@ -73,52 +71,6 @@ py_record! {
                 inner: StateMachineTiming::standard(),
             }
         }
-
-        #[pyo3(signature = (**changes))]
-        #[gen_stub(skip)]
-        fn replace(&self, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-            Self::with_keywords(&self.inner, changes)
-        }
-
-        #[gen_stub(skip)]
-        fn __eq__(
-            &self,
-            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
-        ) -> bool {
-            other.cast::<Self>().is_ok_and(|o| self == o.get())
-        }
-
-        fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
-            self.field_hash(py)
-        }
-
-        /// Pickle support: `StateMachineTiming.__new__(**self.to_dict())`
-        /// rebuilds (and re-validates) the value.
-        #[gen_stub(override_return_type(type_repr = "tuple[tuple[()], dict[str, typing.Any]]", imports = ("typing",)))]
-        fn __getnewargs_ex__<'py>(
-            &self,
-            py: Python<'py>,
-        ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-            Ok((PyTuple::empty(py), self.field_dict(py)?))
-        }
-    }
-}
-
-impl PyStateMachineTiming {
-    /// `base` with the keyword arguments applied, validated.
-    fn with_keywords(
-        base: &StateMachineTiming,
-        kwargs: Option<&Bound<'_, PyDict>>,
-    ) -> PyResult<Self> {
-        apply_keywords(
-            "StateMachineTiming",
-            Self::KEYWORDS,
-            base,
-            kwargs,
-            Self::set_field,
-            validate,
-        )
-        .map(|inner| Self { inner })
     }
 }
 

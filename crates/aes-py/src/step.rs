@@ -22,10 +22,9 @@ use aes_core::target::TargetSet;
 use aes_core::{Tuning, Vehicle};
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
 
 use crate::conditioning::{plausibility_arg, time_gap_arg, PyPlausibilityLimits, PyTimeGapPolicy};
-use crate::config::float_repr;
+use crate::config::{float_repr, Arg};
 use crate::control::{mode_arg, mode_name};
 use crate::convert::{self, flag};
 use crate::drivable::drivable_arg;
@@ -62,7 +61,13 @@ py_record! {
         pub inner: EgoState,
     }
     name = "EgoState";
+    /// A copy with the given fields changed.
     replace = all_fields;
+    value {
+        /// Pickle support.
+        pickle;
+        eq;
+    }
     fields(s, py) {
         /// CoG x in the odometry frame, m.
         x_m: f64 = s.inner.x_m;
@@ -117,36 +122,6 @@ py_record! {
                     lateral_velocity_mps,
                 },
             }
-        }
-
-        /// A copy with the given fields changed.
-        #[pyo3(signature = (**changes))]
-        #[gen_stub(skip)]
-        fn replace<'py>(
-            slf: &Bound<'py, Self>,
-            changes: Option<&Bound<'py, PyDict>>,
-        ) -> PyResult<Bound<'py, PyAny>> {
-            let kwargs = slf.get().field_dict(slf.py())?;
-            if let Some(changes) = changes {
-                kwargs.update(changes.as_mapping())?;
-            }
-            slf.get_type().call((), Some(&kwargs))
-        }
-
-        /// Pickle support.
-        fn __getnewargs_ex__<'py>(
-            &self,
-            py: Python<'py>,
-        ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-            Ok((PyTuple::empty(py), self.field_dict(py)?))
-        }
-
-        #[gen_stub(skip)]
-        fn __eq__(
-            &self,
-            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
-        ) -> bool {
-            other.cast::<Self>().is_ok_and(|o| self == o.get())
         }
     }
 }
@@ -356,12 +331,8 @@ impl PyAes {
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::vehicle::vehicle_arg)]
-        #[gen_stub(override_type(type_repr = "Vehicle", imports = ()))]
-        vehicle: Vehicle,
-        #[pyo3(from_py_with = crate::tuning::tuning_arg)]
-        #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
-        tuning: Tuning,
+        vehicle: Arg<Vehicle>,
+        tuning: Arg<Tuning>,
         #[pyo3(from_py_with = mode_word)]
         #[gen_stub(override_type(type_repr = "typing.Literal['steering', 'braking', 'combined']", imports = ("typing",)))]
         mode: &'static str,
@@ -382,7 +353,7 @@ impl PyAes {
             plausibility: plausibility_arg(plausibility)?,
             time_gap: time_gap_arg(time_gap)?,
             threat_gating,
-            ..AesConfig::standard(vehicle, tuning)
+            ..AesConfig::standard(vehicle.0, tuning.0)
         })
         .map_err(core_error)?;
         Ok(Self {

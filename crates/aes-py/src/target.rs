@@ -11,7 +11,6 @@ use aes_core::AesError;
 use numpy::ndarray::Array2;
 use numpy::{PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
 
 use crate::convert::{self, bounded_items};
 use crate::error::{core_error, input_error, type_error};
@@ -117,7 +116,14 @@ py_record! {
         pub trajectory: Option<Trajectory>,
     }
     name = "Target";
+    /// A validated copy with the given fields changed (``trajectory=None``
+    /// drops an explicit prediction).
     replace = all_fields;
+    value {
+        /// Pickle support: rebuilt (and re-validated) from its keywords.
+        pickle;
+        eq;
+    }
     fields(s, py) {
         /// Box centre x, m.
         x_m: f64 = s.inner.x_m;
@@ -201,22 +207,6 @@ py_record! {
             Ok(Self { inner, trajectory })
         }
 
-        /// A validated copy with the given fields changed (``trajectory=None``
-        /// drops an explicit prediction).
-        #[pyo3(signature = (**changes))]
-        #[gen_stub(skip)]
-        fn replace<'py>(
-            slf: &Bound<'py, Self>,
-            changes: Option<&Bound<'py, PyDict>>,
-        ) -> PyResult<Bound<'py, PyAny>> {
-            let py = slf.py();
-            let kwargs = slf.get().field_dict(py)?;
-            if let Some(changes) = changes {
-                kwargs.update(changes.as_mapping())?;
-            }
-            slf.get_type().call((), Some(&kwargs))
-        }
-
         /// The box pose (x_m, y_m, heading_rad) at prediction time ``time_s``
         /// (s since the measurement; negative times hold the measured pose).
         ///
@@ -241,14 +231,6 @@ py_record! {
             })
         }
 
-        /// Pickle support: rebuilt (and re-validated) from its keywords.
-        fn __getnewargs_ex__<'py>(
-            &self,
-            py: Python<'py>,
-        ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-            Ok((PyTuple::empty(py), self.field_dict(py)?))
-        }
-
         /// Most targets one call accepts.
         #[classattr]
         #[allow(non_snake_case)]
@@ -261,14 +243,6 @@ py_record! {
         #[allow(non_snake_case)]
         fn MAX_TRAJECTORY_POINTS() -> usize {
             MAX_PREDICTED_POINTS
-        }
-
-        #[gen_stub(skip)]
-        fn __eq__(
-            &self,
-            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
-        ) -> bool {
-            other.cast::<Self>().is_ok_and(|o| self == o.get())
         }
     }
 }

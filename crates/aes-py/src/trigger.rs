@@ -5,6 +5,7 @@ use aes_core::trigger::{trigger_decision as core_trigger_decision, TriggerDecisi
 use aes_core::Tuning;
 use pyo3::prelude::*;
 
+use crate::config::Arg;
 use crate::convert;
 
 /// The word of a trigger decision (`aes_core::vocab`).
@@ -27,9 +28,7 @@ pub fn decision_name(decision: TriggerDecision) -> &'static str {
 pub fn trigger_decision(
     #[pyo3(from_py_with = convert::ttc_s)] ttc_s: f64,
     #[pyo3(from_py_with = convert::tte_s)] tte_s: f64,
-    #[pyo3(from_py_with = crate::tuning::tuning_arg)]
-    #[gen_stub(override_type(type_repr = "Tuning", imports = ()))]
-    tuning: Tuning,
+    tuning: Arg<Tuning>,
 ) -> &'static str {
     decision_name(core_trigger_decision(ttc_s, tte_s, &tuning))
 }

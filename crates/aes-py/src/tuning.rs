@@ -10,11 +10,11 @@ use aes_core::limits::{LATERAL_ACCEL_TABLE_LEN, MAX_PATHS_PER_SIDE};
 use aes_core::policy::InterventionPolicy;
 use aes_core::{LateralAccelPoint, Tuning};
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyString, PyTuple};
+use pyo3::types::PyString;
 
-use crate::config::{apply_keywords, load_toml, path_arg, save_toml};
-use crate::convert::{self, flag, integer, real};
-use crate::error::{core_error, core_error_in, input_error, type_error};
+use crate::config::{load_checked_toml, save_toml, Arg, ArgValue};
+use crate::convert::{self, bounded_items_or, flag, integer, real};
+use crate::error::{input_error, type_error};
 use crate::record::py_record;
 
 const THRESHOLD_EXPECTED: &str = "a list of (speed_mps, lateral_accel_mps2) pairs";
@@ -28,35 +28,6 @@ fn threshold_pairs(tuning: &Tuning) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The items of an iterable (list, tuple, NumPy array, ...; not a string,
-/// bytes or a mapping), at most `max` of them (an error beyond, so that an
-/// endless iterator cannot hang the call).
-fn bounded_items<'py>(
-    field: &str,
-    obj: &Bound<'py, PyAny>,
-    max: usize,
-    expected: &str,
-    too_many: &dyn Fn() -> String,
-) -> PyResult<Vec<Bound<'py, PyAny>>> {
-    if obj.is_instance_of::<PyString>()
-        || obj.is_instance_of::<PyBytes>()
-        || obj.is_instance_of::<PyDict>()
-    {
-        return Err(type_error(field, expected, obj));
-    }
-    let iter = obj
-        .try_iter()
-        .map_err(|_| type_error(field, expected, obj))?;
-    let mut items = Vec::new();
-    for item in iter {
-        if items.len() >= max {
-            return Err(input_error(field, &too_many(), None));
-        }
-        items.push(item?);
-    }
-    Ok(items)
-}
-
 /// Exactly `len` items of an iterable.
 fn fixed_items<'py>(
     field: &str,
@@ -65,7 +36,7 @@ fn fixed_items<'py>(
     expected: &str,
 ) -> PyResult<Vec<Bound<'py, PyAny>>> {
     let message = || format!("expected {len} values, got more");
-    let items = bounded_items(field, obj, len, expected, &message)?;
+    let items = bounded_items_or(field, obj, len, expected, &message)?;
     if items.len() == len {
         Ok(items)
     } else {
@@ -86,7 +57,7 @@ fn threshold_table(
     const FIELD: &str = "lateral_accel_threshold";
     debug_assert_eq!(field, FIELD);
     let too_many = || format!("more than the capacity of {LATERAL_ACCEL_TABLE_LEN} points");
-    let items = bounded_items(
+    let items = bounded_items_or(
         FIELD,
         obj,
         LATERAL_ACCEL_TABLE_LEN,
@@ -197,7 +168,13 @@ py_record! {
         pub inner: Tuning,
     }
     name = "Tuning";
-    keywords(defaults = PyTuning::standard());
+    keywords(defaults = PyTuning::standard(), validate = Tuning::validate);
+    value {
+        eq; hash;
+        /// Pickle support: `Tuning.__new__(**self.to_dict())` rebuilds (and
+        /// re-validates) the value.
+        pickle;
+    }
     fields(s, py) {
         /// Pre-braking duration t_pb = t1 − t0 in scenarios 1–3, s.
         prebrake_time_s: f64 = s.inner.prebrake_time_s => real;
@@ -273,13 +250,6 @@ py_record! {
         tracking_lag_s: f64 = s.inner.tracking_lag_s => real;
     }
     methods {
-        #[new]
-        #[pyo3(signature = (**fields), text_signature = None)]
-        #[gen_stub(skip)]
-        fn new(fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-            Self::with_keywords(&Tuning::standard(), fields)
-        }
-
         /// The default calibration (``Tuning::standard()``, documented in Rust).
         #[staticmethod]
         fn standard() -> Self {
@@ -288,59 +258,18 @@ py_record! {
             }
         }
 
-        #[pyo3(signature = (**changes))]
-        #[gen_stub(skip)]
-        fn replace(&self, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-            Self::with_keywords(&self.inner, changes)
-        }
-
         /// Reads a tuning from a TOML file that names every field exactly once.
         ///
         /// The threshold table is written as ``[[lateral_accel_threshold]]``
         /// entries with ``speed_mps`` and ``lateral_accel_mps2``.
         #[staticmethod]
-        fn from_toml(
-            #[pyo3(from_py_with = path_arg)]
-            #[gen_stub(override_type(type_repr = "str | os.PathLike[str]", imports = ("os",)))]
-            path: PathBuf,
-        ) -> PyResult<Self> {
-            let tuning: Tuning = load_toml(&path)?;
-            tuning
-                .validate()
-                .map_err(|e| core_error_in(e, Some(&path)))?;
-            Ok(Self { inner: tuning })
+        fn from_toml(path: Arg<PathBuf>) -> PyResult<Self> {
+            load_checked_toml(&path, Tuning::validate).map(|inner| Self { inner })
         }
 
         /// Writes every field to a TOML file; ``from_toml`` reads it back exactly.
-        fn to_toml(
-            &self,
-            #[pyo3(from_py_with = path_arg)]
-            #[gen_stub(override_type(type_repr = "str | os.PathLike[str]", imports = ("os",)))]
-            path: PathBuf,
-        ) -> PyResult<()> {
+        fn to_toml(&self, path: Arg<PathBuf>) -> PyResult<()> {
             save_toml(&path, "# aes tuning (SI units)", &self.inner)
-        }
-
-        #[gen_stub(skip)]
-        fn __eq__(
-            &self,
-            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
-        ) -> bool {
-            other.cast::<Self>().is_ok_and(|o| self == o.get())
-        }
-
-        fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
-            self.field_hash(py)
-        }
-
-        /// Pickle support: `Tuning.__new__(**self.to_dict())` rebuilds (and
-        /// re-validates) the value.
-        #[gen_stub(override_return_type(type_repr = "tuple[tuple[()], dict[str, typing.Any]]", imports = ("typing",)))]
-        fn __getnewargs_ex__<'py>(
-            &self,
-            py: Python<'py>,
-        ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-            Ok((PyTuple::empty(py), self.field_dict(py)?))
         }
 
         /// a_y,threshold(v), m/s²: linear in the table, constant beyond its ends.
@@ -354,22 +283,6 @@ py_record! {
     }
 }
 
-impl PyTuning {
-    /// `base` with the keyword arguments applied, validated.
-    fn with_keywords(base: &Tuning, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let validate = |t: &Tuning| t.validate().map_err(core_error);
-        apply_keywords(
-            "Tuning",
-            Self::KEYWORDS,
-            base,
-            kwargs,
-            Self::set_field,
-            validate,
-        )
-        .map(|inner| Self { inner })
-    }
-}
-
 /// The `tuning` argument: an `aes.Tuning` (already validated).
 ///
 /// # Errors
@@ -378,4 +291,12 @@ pub fn tuning_arg(obj: &Bound<'_, PyAny>) -> PyResult<Tuning> {
     obj.cast::<PyTuning>()
         .map(|t| t.get().inner.clone())
         .map_err(|_| type_error("tuning", "an aes.Tuning", obj))
+}
+
+impl ArgValue for Tuning {
+    const STUB: &'static str = "Tuning";
+
+    fn from_arg(obj: &Bound<'_, PyAny>) -> PyResult<Self> {
+        tuning_arg(obj)
+    }
 }

@@ -8,11 +8,10 @@ use std::path::PathBuf;
 
 use aes_core::Vehicle;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
 
-use crate::config::{keyword_items, load_toml, path_arg, save_toml};
+use crate::config::{load_checked_toml, save_toml, Arg, ArgValue};
 use crate::convert::real;
-use crate::error::{core_error, core_error_in, missing_keyword, type_error, unexpected_keyword};
+use crate::error::type_error;
 use crate::record::py_record;
 
 /// Compile-time reminder: adding a field to [`Vehicle`] breaks this
@@ -61,7 +60,13 @@ py_record! {
         pub inner: Vehicle,
     }
     name = "Vehicle";
-    keywords(required);
+    keywords(required = PyVehicle::passenger_car(), validate = Vehicle::validate);
+    value {
+        eq; hash;
+        /// Pickle support: `Vehicle.__new__(**self.to_dict())` rebuilds (and
+        /// re-validates) the value.
+        pickle;
+    }
     fields(s, py) {
         /// Total mass m, kg.
         mass_kg: f64 = s.inner.mass_kg => real;
@@ -130,25 +135,12 @@ py_record! {
         steering_equivalent_lag_s: f64 = s.inner.steering_equivalent_lag_s();
     }
     methods {
-        #[new]
-        #[pyo3(signature = (**fields), text_signature = None)]
-        #[gen_stub(skip)]
-        fn new(fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-            Self::with_keywords(Vehicle::passenger_car(), fields, true)
-        }
-
         /// A mid-size MPV modelled on the Renault Espace V (the paper's test car).
         #[staticmethod]
         fn passenger_car() -> Self {
             Self {
                 inner: Vehicle::passenger_car(),
             }
-        }
-
-        #[pyo3(signature = (**changes))]
-        #[gen_stub(skip)]
-        fn replace(&self, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-            Self::with_keywords(self.inner, changes, false)
         }
 
         /// Reads a vehicle from a TOML file that names every field exactly once.
@@ -158,90 +150,18 @@ py_record! {
         ///     InputError: TOML syntax, a missing, unknown or mistyped key, or a
         ///         value the core refuses; the message names the field and file.
         #[staticmethod]
-        fn from_toml(
-            #[pyo3(from_py_with = path_arg)]
-            #[gen_stub(override_type(type_repr = "str | os.PathLike[str]", imports = ("os",)))]
-            path: PathBuf,
-        ) -> PyResult<Self> {
-            let vehicle: Vehicle = load_toml(&path)?;
-            vehicle
-                .validate()
-                .map_err(|e| core_error_in(e, Some(&path)))?;
-            Ok(Self { inner: vehicle })
+        fn from_toml(path: Arg<PathBuf>) -> PyResult<Self> {
+            load_checked_toml(&path, Vehicle::validate).map(|inner| Self { inner })
         }
 
         /// Writes every field to a TOML file; ``from_toml`` reads it back exactly.
-        fn to_toml(
-            &self,
-            #[pyo3(from_py_with = path_arg)]
-            #[gen_stub(override_type(type_repr = "str | os.PathLike[str]", imports = ("os",)))]
-            path: PathBuf,
-        ) -> PyResult<()> {
+        fn to_toml(&self, path: Arg<PathBuf>) -> PyResult<()> {
             save_toml(
                 &path,
                 "# aes vehicle parameters (SI units, ISO 8855 axes)",
                 &self.inner,
             )
         }
-
-        #[gen_stub(skip)]
-        fn __eq__(
-            &self,
-            #[gen_stub(override_type(type_repr = "object", imports = ()))] other: &Bound<'_, PyAny>,
-        ) -> bool {
-            other.cast::<Self>().is_ok_and(|o| self == o.get())
-        }
-
-        fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
-            self.field_hash(py)
-        }
-
-        /// Pickle support: `Vehicle.__new__(**self.to_dict())` rebuilds (and
-        /// re-validates) the value.
-        #[gen_stub(override_return_type(type_repr = "tuple[tuple[()], dict[str, typing.Any]]", imports = ("typing",)))]
-        fn __getnewargs_ex__<'py>(
-            &self,
-            py: Python<'py>,
-        ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-            Ok((PyTuple::empty(py), self.field_dict(py)?))
-        }
-    }
-}
-
-impl PyVehicle {
-    /// `base` with the keyword arguments applied, validated. With
-    /// `require_all`, every field must be given.
-    fn with_keywords(
-        base: Vehicle,
-        kwargs: Option<&Bound<'_, PyDict>>,
-        require_all: bool,
-    ) -> PyResult<Self> {
-        let mut vehicle = base;
-        let mut given = [false; Self::KEYWORDS.len()];
-        for (name, value) in keyword_items(kwargs)? {
-            let Some(index) = Self::KEYWORDS.iter().position(|f| *f == name) else {
-                return Err(unexpected_keyword("Vehicle", &name, Self::KEYWORDS));
-            };
-            if !Self::set_field(&mut vehicle, &name, &value)? {
-                return Err(type_error(&name, "a settable field", &value));
-            }
-            if let Some(flag) = given.get_mut(index) {
-                *flag = true;
-            }
-        }
-        if require_all {
-            // The actuator dynamics (added after the others) may be omitted:
-            // they take the preset's values.
-            if let Some((field, _)) = Self::KEYWORDS
-                .iter()
-                .zip(given)
-                .find(|(f, g)| !g && !Self::OPTIONAL_KEYWORDS.contains(f))
-            {
-                return Err(missing_keyword("Vehicle", field));
-            }
-        }
-        vehicle.validate().map_err(core_error)?;
-        Ok(Self { inner: vehicle })
     }
 }
 
@@ -253,4 +173,12 @@ pub fn vehicle_arg(obj: &Bound<'_, PyAny>) -> PyResult<Vehicle> {
     obj.cast::<PyVehicle>()
         .map(|v| v.get().inner)
         .map_err(|_| type_error("vehicle", "an aes.Vehicle", obj))
+}
+
+impl ArgValue for Vehicle {
+    const STUB: &'static str = "Vehicle";
+
+    fn from_arg(obj: &Bound<'_, PyAny>) -> PyResult<Self> {
+        vehicle_arg(obj)
+    }
 }
