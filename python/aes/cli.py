@@ -791,13 +791,21 @@ def _add_sweep_parser(subparsers: Any) -> None:
 
     p = subparsers.add_parser(
         "sweep",
-        help="run a scenario over a grid or random draws of its fields (AES vs AEB-only)",
+        help="run a scenario or a Euro NCAP variation file over a grid or random draws of its fields (AES vs AEB-only)",
         description="Run a scenario once per combination of parameters (grid values are a "
         "cartesian product; distributions are drawn per run with a seed derived from --seed and "
         "the run index), each time with the AES and the AEB-only baseline, locally or on Ray or "
-        "Dask. Writes one row per run (Parquet or CSV) and prints the statistics (docs/sweeps.md).",
+        "Dask. SCENARIO may be an OpenSCENARIO variation file (ParameterValueDistribution, e.g. a "
+        "Euro NCAP one): every test point is run, with the grid and the draws applied on top, and "
+        "its OpenSCENARIO parameters are the osc.<Name> columns. Writes one row per run (Parquet "
+        "or CSV) and prints the statistics (docs/sweeps.md).",
     )
-    p.add_argument("scenario", metavar="NAME|FILE.toml", help="a catalog scenario or a scenario file")
+    p.add_argument(
+        "scenario",
+        metavar="NAME|FILE.toml|FILE.xosc",
+        help="a catalog scenario, a scenario file, or an OpenSCENARIO file: a variation file (each test point "
+        "a base of the sweep) or a base scenario",
+    )
     p.add_argument(
         "--param",
         action="append",
@@ -850,15 +858,19 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         raise _UsageError(prog, "--out: give a .parquet or .csv file")
     if args.resume and not args.out:
         raise _UsageError(prog, "--resume needs --out (the journal sits next to it)")
-    try:
-        scenario = load_scenario(args.scenario)
-    except aes.InputError as err:
-        if getattr(err, "field", None) != "scenario":
-            raise
-        raise _UsageError(prog, " ".join(str(err).split())) from None
+    source: Any = args.scenario
+    scenario: str = args.scenario  # as the worst runs' `aes simulate` commands take it
+    if not str(args.scenario).lower().endswith(".xosc"):
+        try:
+            source = load_scenario(args.scenario)
+        except aes.InputError as err:
+            if getattr(err, "field", None) != "scenario":
+                raise
+            raise _UsageError(prog, " ".join(str(err).split())) from None
+        scenario = source.path or source.name
     journal = f"{args.out}.journal.jsonl" if args.out else None
     df = sweep(
-        scenario,
+        source,
         grid=grid,
         random=random,
         samples=args.samples,
@@ -880,7 +892,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         from aes.plot_sweep import save_sweep_plots
 
         plots = save_sweep_plots(args.plot, df)
-    summary = sweep_summary(df, worst=args.worst, scenario=scenario.path or scenario.name)
+    summary = sweep_summary(df, worst=args.worst, scenario=scenario)
     summary["out"] = args.out
     summary["plots"] = plots
     if args.json:

@@ -130,8 +130,10 @@ def _slug(text: str) -> str:
 
 def save_sweep_plots(directory: str | os.PathLike[str], df: pd.DataFrame, *, dpi: int = 100) -> list[str]:
     """Writes the figures of ``df`` to ``directory`` (created): the impact
-    histograms, avoidance vs every numeric parameter and, with two or more
-    parameters, the heatmap over the first two. Returns the files."""
+    histograms, avoidance vs every parameter that takes more than one value
+    and, with two or more such parameters, the heatmap over the first two
+    (a variation file's constant parameters, ``osc.Scenario_ID``, give
+    none). Returns the files."""
     os.makedirs(directory, exist_ok=True)
     written: list[str] = []
 
@@ -146,7 +148,8 @@ def save_sweep_plots(directory: str | os.PathLike[str], df: pd.DataFrame, *, dpi
     figure = _new_figure(7.0, 4.5)
     plot_impact_histograms(figure.add_subplot(1, 1, 1), df)
     save(figure, "impact_speed.png")
-    params = parameter_columns(df)
+    usable = _usable(df)
+    params = [p for p in parameter_columns(df) if usable[p].nunique(dropna=False) > 1]
     for p in params:
         figure = _new_figure(7.0, 4.5)
         plot_avoidance_vs(figure.add_subplot(1, 1, 1), df, p)

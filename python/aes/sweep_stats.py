@@ -8,6 +8,7 @@ columns are documented).
 from __future__ import annotations
 
 import math
+import shlex
 from collections.abc import Mapping
 from statistics import NormalDist
 from typing import TYPE_CHECKING, Any
@@ -15,20 +16,23 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from aes.distributions import _native
+from aes.sweep_sources import OSC_PREFIX, osc_value_text
 
 if TYPE_CHECKING:
     import pandas as pd
 
 __all__ = ["BOOKKEEPING_COLUMNS", "METRIC_PREFIXES", "format_summary", "parameter_columns", "sweep_summary", "wilson_interval"]
 
-#: Columns of every sweep row that are neither parameters nor metrics.
-BOOKKEEPING_COLUMNS = ("run", "seed", "error", "threat")
+#: Columns of a sweep's rows that are neither parameters nor metrics (the
+#: two after ``seed`` only in a sweep of a variation file).
+BOOKKEEPING_COLUMNS = ("run", "seed", "variation_point", "scenario_file", "error", "threat")
 #: Prefixes of the metric columns: the AES run, the AEB-only baseline.
 METRIC_PREFIXES = ("aes.", "aeb.")
 
 
 def parameter_columns(df: pd.DataFrame) -> list[str]:
-    """The parameter columns of a sweep's DataFrame (field paths)."""
+    """The parameter columns of a sweep's DataFrame (field paths, and the
+    ``osc.<Name>`` OpenSCENARIO parameters of a variation file's points)."""
     return [
         c
         for c in df.columns
@@ -195,13 +199,24 @@ def _worst(ok: pd.DataFrame, params: list[str], count: int, scenario: str | None
         item["aes_min_distance_m"] = None if not math.isfinite(dist.iloc[k]) else float(dist.iloc[k])
         if "aeb.collision" in ok.columns:
             item["aeb_collision"] = bool(_truthy(ok["aeb.collision"]).iloc[k])
-        if scenario is not None:
-            sets = [f"--set {p}={_native(r[p])}" for p in params]
+        base = r["scenario_file"] if isinstance(r.get("scenario_file"), str) else scenario
+        if base is not None:
+            # A variation file's point: its base scenario with its OpenSCENARIO parameters.
+            sets = [
+                f"--param {shlex.quote(f'{p[len(OSC_PREFIX):]}={osc_value_text(_native(r[p]))}')}"
+                for p in params
+                if p.startswith(OSC_PREFIX) and _present(r[p])
+            ]
+            sets += [f"--set {p}={_native(r[p])}" for p in params if not p.startswith(OSC_PREFIX)]
             if "sensor.seed" not in params:
                 sets.append(f"--set sensor.seed={int(r['seed'])}")
-            item["command"] = " ".join(["aes simulate", scenario, *sets])
+            item["command"] = " ".join(["aes simulate", shlex.quote(base), *sets])
         rows.append(item)
     return rows
+
+
+def _present(value: Any) -> bool:
+    return value is not None and value == value  # not None, not NaN
 
 
 def format_summary(summary: Mapping[str, Any]) -> str:

@@ -23,6 +23,17 @@ product, in the order given. Each grid point is run ``samples`` times
 (default 1) with the ``random`` parameters drawn anew: run ``i`` =
 ``grid_point * samples + sample``.
 
+**Variation files**, the third source. ``scenario`` may be an OpenSCENARIO
+``ParameterValueDistribution`` file (a Euro NCAP variation file, e.g. the
+shipped ``aes/data/osc-ncap/.../Variations/StandardRange/CCRs.xosc``): each
+of its test points (:func:`aes.openscenario.expand_variation`: the base
+scenario with a set of OpenSCENARIO parameter values) is imported once, on
+the driver, and is a base on which the grid and the draws are applied
+(``replace``, on top of the imported scenario). The test point is the
+slowest index: run ``i`` = ``(test_point * grid_points + grid_point) *
+samples + sample``. A test point whose base scenario the importer refuses
+gives rows with ``error`` set (:mod:`aes.sweep_sources`).
+
 **Reproducibility.** Run ``i`` draws its random parameters from
 ``numpy.random.SeedSequence(seed, spawn_key=(i, 0))`` (PCG64, in the order
 the parameters are given) and its ``seed`` column — the sensor's noise seed
@@ -32,9 +43,13 @@ bit for bit, and rows are ordered by ``run``: the DataFrame is the same
 whatever the backend, the number of workers and the chunking, and a resumed
 sweep equals an uninterrupted one.
 
-**Columns.** ``run``, ``seed``, one column per parameter (named by its
-path), ``error`` (None, or ``"Type: message"`` when the run raised: a failed
-run is a row, never a crash), ``threat`` (whether the car without any
+**Columns.** ``run``, ``seed``, for a variation file ``variation_point``
+(the index of the test point in ``expand_variation``'s list),
+``scenario_file`` (its base scenario) and one ``osc.<Name>`` column per
+OpenSCENARIO parameter (a number where every point's value is one, else the
+text), one column per parameter (named by its path), ``error`` (None, or
+``"Type: message"`` when the run raised: a failed run is a row, never a
+crash), ``threat`` (whether the car without any
 intervention collides: the reference run; absent with ``reference=False``),
 then the metrics of the AES run as ``aes.<key>`` and of the AEB-only run as
 ``aeb.<key>``: whatever :attr:`aes.SimulationRun.metrics` holds (the keys of
@@ -83,7 +98,7 @@ from aes.distributions import (
     _value,
     parse_spec,
 )
-from aes.simulation import load_scenario
+from aes.sweep_sources import OSC_PREFIX, SweepBase, load_sources
 from aes.sweep_stats import (
     BOOKKEEPING_COLUMNS,
     METRIC_PREFIXES,
@@ -129,6 +144,8 @@ class _Plan:
     samples: int
     seed: int
     noise_seed: bool
+    #: Base scenarios (test points of a variation file; 1 for a scenario).
+    bases: int = 1
 
     @property
     def points(self) -> int:
@@ -136,11 +153,13 @@ class _Plan:
 
     @property
     def runs(self) -> int:
-        return self.points * self.samples
+        return self.bases * self.points * self.samples
 
-    def task(self, index: int) -> tuple[int, int, dict[str, Any]]:
-        """(run, seed, field path → value) of run ``index``."""
-        point, _ = divmod(index, self.samples)
+    def task(self, index: int) -> tuple[int, int, dict[str, Any], int]:
+        """(run, seed, field path → value, base) of run ``index``: run
+        ``(base * points + grid_point) * samples + sample``."""
+        base, rest = divmod(index, self.points * self.samples)
+        point, _ = divmod(rest, self.samples)
         changes: dict[str, Any] = {}
         # Mixed-radix decoding of the grid point, first parameter slowest
         # (itertools.product order).
@@ -152,12 +171,14 @@ class _Plan:
             changes[path] = _native(dist.draw(rng))
         state = np.random.SeedSequence(self.seed, spawn_key=(index, 1)).generate_state(1, dtype=np.uint64)
         run_seed = int(state[0] >> np.uint64(1))  # 63 bits: a TOML integer
-        return index, run_seed, changes
+        return index, run_seed, changes, base
 
-    def describe(self, scenario: Scenario, reference: bool) -> dict[str, Any]:
+    def describe(self, source: Mapping[str, Any], reference: bool) -> dict[str, Any]:
+        """The journal's first line: ``source`` (the scenario's TOML, or the
+        variation file with a digest of its points) and the plan."""
         return {
             "format": JOURNAL_FORMAT,
-            "scenario": scenario.toml,
+            **source,
             "grid": {k: _spec_to_json(v) for k, v in self.grid.items()},
             "random": {k: _spec_to_json(v) for k, v in self.random.items()},
             "samples": self.samples,
@@ -191,6 +212,7 @@ def _make_plan(
     samples: int | None,
     seed: int,
     noise_seed: bool,
+    bases: int = 1,
 ) -> _Plan:
     if grid is not None and not isinstance(grid, Mapping):
         raise TypeError(f"grid: expected a dict field path -> values, got {type(grid).__name__}")
@@ -200,6 +222,14 @@ def _make_plan(
         raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
     if samples is not None and (isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1):
         raise ValueError(f"samples: expected a positive integer, got {samples!r}")
+    for name, given in (("grid", grid), ("random", random)):
+        for k in given or {}:
+            if str(k).startswith(OSC_PREFIX):
+                raise ValueError(
+                    f"{name}[{k!r}]: the {OSC_PREFIX}<Name> columns are the OpenSCENARIO parameters of a variation "
+                    "file's test points; sweep scenario field paths (docs/scenarios.md), or add the values to the "
+                    "variation file"
+                )
     g = {str(k): _grid_values(str(k), v) for k, v in (grid or {}).items()}
     r: dict[str, Distribution] = {}
     for k, v in (random or {}).items():
@@ -211,7 +241,7 @@ def _make_plan(
         if k in g:
             raise ValueError(f"random[{k!r}]: the path is also in grid")
         r[str(k)] = v
-    return _Plan(grid=g, random=r, samples=int(samples or 1), seed=int(seed), noise_seed=bool(noise_seed))
+    return _Plan(grid=g, random=r, samples=int(samples or 1), seed=int(seed), noise_seed=bool(noise_seed), bases=bases)
 
 
 # ----------------------------------------------------------------- one run
@@ -230,14 +260,22 @@ def _flatten(prefix: str, metrics: Mapping[str, Any], row: dict[str, Any]) -> No
             row[f"{prefix}{key}"] = value
 
 
-def _run_task(scenario: Scenario, task: tuple[int, int, dict[str, Any]], reference: bool, noise_seed: bool) -> dict[str, Any]:
-    index, run_seed, changes = task
-    row: dict[str, Any] = {"run": index, "seed": run_seed, **changes, "error": None}
+#: A run as a backend ships it: (run, seed, field path → value, base index).
+_Task = tuple[int, int, dict[str, Any], int]
+
+
+def _run_task(bases: Sequence[SweepBase], task: Sequence[Any], reference: bool, noise_seed: bool) -> dict[str, Any]:
+    index, run_seed, changes = task[0], task[1], task[2]
+    base = bases[task[3] if len(task) > 3 else 0]
+    row: dict[str, Any] = {"run": index, "seed": run_seed, **base.columns, **changes, "error": None}
+    if base.scenario is None:
+        row["error"] = base.error  # the importer refused the test point's base scenario
+        return row
     try:
         edits = dict(changes)
         if noise_seed and "sensor.seed" not in edits:
             edits["sensor.seed"] = run_seed
-        sc = scenario.replace(edits)
+        sc = base.scenario.replace(edits)
         if reference:
             row["threat"] = bool(run_scenario(sc, controller="none").metrics["collision"])
         _flatten("aes.", run_scenario(sc, controller="aes").metrics, row)
@@ -248,10 +286,16 @@ def _run_task(scenario: Scenario, task: tuple[int, int, dict[str, Any]], referen
 
 
 def sweep_runs(
-    scenario: Scenario, tasks: Sequence[tuple[int, int, dict[str, Any]]], reference: bool, noise_seed: bool
+    scenario: Scenario | Sequence[SweepBase],
+    tasks: Sequence[Sequence[Any]],
+    reference: bool,
+    noise_seed: bool,
 ) -> list[dict[str, Any]]:
-    """The rows of ``tasks`` (the unit of work a backend ships to a worker)."""
-    return [_run_task(scenario, t, reference, noise_seed) for t in tasks]
+    """The rows of ``tasks`` (the unit of work a backend ships to a worker):
+    ``scenario`` is the sweep's scenario or its bases (the test points of a
+    variation file), a task ``(run, seed, changes[, base])``."""
+    bases = (SweepBase(scenario),) if isinstance(scenario, Scenario) else scenario
+    return [_run_task(bases, t, reference, noise_seed) for t in tasks]
 
 
 # ---------------------------------------------------------------- backends
@@ -262,16 +306,16 @@ def _chunks(indices: list[int], size: int) -> list[list[int]]:
 
 
 def _run_local(
-    scenario: Scenario, chunks: list[list[tuple[int, int, dict[str, Any]]]], reference: bool, noise_seed: bool,
+    bases: tuple[SweepBase, ...], chunks: list[list[_Task]], reference: bool, noise_seed: bool,
     workers: int, emit: Callable[[list[dict[str, Any]]], None],
 ) -> None:
     if workers == 1:
         for chunk in chunks:
-            emit(sweep_runs(scenario, chunk, reference, noise_seed))
+            emit(sweep_runs(bases, chunk, reference, noise_seed))
         return
     pool = concurrent.futures.ThreadPoolExecutor(max_workers=workers, thread_name_prefix="aes-sweep")
     try:
-        futures = [pool.submit(sweep_runs, scenario, c, reference, noise_seed) for c in chunks]
+        futures = [pool.submit(sweep_runs, bases, c, reference, noise_seed) for c in chunks]
         for fut in concurrent.futures.as_completed(futures):
             emit(fut.result())
     finally:
@@ -279,7 +323,7 @@ def _run_local(
 
 
 def _run_ray(
-    scenario: Scenario, chunks: list[list[tuple[int, int, dict[str, Any]]]], reference: bool, noise_seed: bool,
+    bases: tuple[SweepBase, ...], chunks: list[list[_Task]], reference: bool, noise_seed: bool,
     workers: int | None, address: str | None, emit: Callable[[list[dict[str, Any]]], None],
 ) -> None:
     try:
@@ -297,7 +341,7 @@ def _run_ray(
         # max_retries: Ray re-runs a task whose worker died (not one that raised:
         # a raising run is already a row).
         remote = ray.remote(max_retries=3)(sweep_runs)
-        shared = ray.put(scenario)
+        shared: Any = ray.put(bases)
         pending = [remote.remote(shared, c, reference, noise_seed) for c in chunks]
         while pending:
             done, pending = ray.wait(pending, num_returns=1)
@@ -309,7 +353,7 @@ def _run_ray(
 
 
 def _run_dask(
-    scenario: Scenario, chunks: list[list[tuple[int, int, dict[str, Any]]]], reference: bool, noise_seed: bool,
+    bases: tuple[SweepBase, ...], chunks: list[list[_Task]], reference: bool, noise_seed: bool,
     workers: int | None, address: str | None, emit: Callable[[list[dict[str, Any]]], None],
 ) -> None:
     try:
@@ -330,7 +374,7 @@ def _run_dask(
             client = distributed.Client(cluster)
             owned += [client, cluster]
     try:
-        [shared] = client.scatter([scenario], broadcast=True)
+        [shared] = client.scatter([bases], broadcast=True)
         # retries: Dask re-runs a task whose worker was lost.
         futures = [
             client.submit(sweep_runs, shared, c, reference, noise_seed, retries=3, pure=False) for c in chunks
@@ -353,6 +397,15 @@ def _read_journal(path: str, describe: dict[str, Any]) -> list[dict[str, Any]]:
         head = json.loads(lines[0])
     except (json.JSONDecodeError, IndexError):
         raise ValueError(f"journal: {path} is not a sweep journal") from None
+    if not isinstance(head, dict):
+        raise ValueError(f"journal: {path} is not a sweep journal")
+    if head.get("variation") != describe.get("variation"):
+        # The digest covers the test points and their imported scenarios.
+        was = (head.get("variation") or {}).get("file") or "a scenario, not a variation file"
+        raise ValueError(
+            f"journal: {path} belongs to a sweep of another variation file or other test points ({was}); "
+            "delete it or run that sweep"
+        )
     if head != describe:
         raise ValueError(
             f"journal: {path} belongs to another sweep (scenario, parameters, samples or seed differ); "
@@ -414,7 +467,10 @@ def sweep(
     DataFrame row per run, ordered by run index (see the module docs).
 
     Args:
-        scenario: a catalog name, a ``.toml`` path or a :class:`Scenario`.
+        scenario: a catalog name, a ``.toml`` path, a :class:`Scenario`, or
+            an OpenSCENARIO ``.xosc`` file: a ``ParameterValueDistribution``
+            (Euro NCAP variation) file, whose every test point is a base of
+            the sweep, or a base scenario at its declared parameters.
         grid: field path → values (list, range, array; a scalar is one value).
         random: field path → :class:`Uniform`, :class:`Normal`,
             :class:`TruncatedNormal` or :class:`Choice`.
@@ -435,7 +491,11 @@ def sweep(
     Raises:
         ValueError / TypeError: a bad argument, naming it; an
             ``InputError`` for a path that is not a field of the scenario
-            (checked on the first grid point before anything runs).
+            (checked on the first grid point before anything runs); an
+            ``OpenScenarioError`` for a ``.xosc`` file that cannot be read or
+            is outside the supported subset (a test point whose base
+            scenario the importer refuses is not an error: its runs are
+            rows with ``error`` set).
         ImportError: backend ``"ray"``/``"dask"`` without the package.
     """
     import pandas as pd
@@ -446,13 +506,16 @@ def sweep(
         raise ValueError(f"workers: expected a positive integer, got {workers!r}")
     if chunk_size is not None and (isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1):
         raise ValueError(f"chunk_size: expected a positive integer, got {chunk_size!r}")
-    sc = load_scenario(scenario)
-    plan = _make_plan(grid, random, samples, seed, noise_seed)
-    # A misspelt path fails here, once, rather than in every row.
+    source = load_sources(scenario)
+    plan = _make_plan(grid, random, samples, seed, noise_seed, bases=len(source.bases))
+    # A misspelt path fails here, once, rather than in every row (on the
+    # first base that could be built: a refused test point has no scenario).
     first = plan.task(0)[2]
-    sc.replace({k: v for k, v in first.items()})
+    built = [b.scenario for b in source.bases if b.scenario is not None]
+    if built:
+        built[0].replace(dict(first))
 
-    describe = plan.describe(sc, reference)
+    describe = plan.describe(source.describe, reference)
     done: dict[int, dict[str, Any]] = {}
     writer: _Journal | None = None
     if journal is not None:
@@ -477,7 +540,7 @@ def sweep(
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=plan.runs, initial=len(done), unit="run", desc=f"sweep {sc.name}", leave=False)
+        bar = tqdm(total=plan.runs, initial=len(done), unit="run", desc=f"sweep {source.label}", leave=False)
 
     def emit(rows: list[dict[str, Any]]) -> None:
         for row in rows:
@@ -491,11 +554,11 @@ def sweep(
         if not chunks:
             pass
         elif backend == "local":
-            _run_local(sc, chunks, reference, plan.noise_seed, lanes, emit)
+            _run_local(source.bases, chunks, reference, plan.noise_seed, lanes, emit)
         elif backend == "ray":
-            _run_ray(sc, chunks, reference, plan.noise_seed, workers, address, emit)
+            _run_ray(source.bases, chunks, reference, plan.noise_seed, workers, address, emit)
         else:
-            _run_dask(sc, chunks, reference, plan.noise_seed, workers, address, emit)
+            _run_dask(source.bases, chunks, reference, plan.noise_seed, workers, address, emit)
     finally:
         if bar is not None:
             bar.close()
