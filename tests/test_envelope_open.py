@@ -17,8 +17,9 @@ from family import ONCOMING_TOML, family_scenario
 @pytest.mark.xfail(
     strict=True,
     reason="#12 item 4: near the friction limit (planned a_y 0.8·μg, reached 0.95·μg) the evasion of a pedestrian "
-    "seen late at 90 km/h on μ 0.9 with noisy perception ends in a fishtail (yaw rate ±1.4 rad/s) and leaves "
-    "the road by 3.4 m; without noise by 0.18 m",
+    "seen late at 90 km/h on μ 0.9 with noisy perception overshoots its outermost path (reach 4.19 of the 4.34 m the "
+    "edge leaves) by 0.3 m and leaves the road by 0.31 m; the fishtail (3.4 m, side slip 0.81 rad) is gone since the "
+    "yaw-rate guard (docs/paper-notes.md row 36)",
 )
 def test_an_evasion_near_the_friction_limit_stays_on_the_road() -> None:
     sc = family_scenario(

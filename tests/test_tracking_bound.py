@@ -61,10 +61,15 @@ def test_every_evasion_tracks_its_path_within_the_bound() -> None:
     assert not failures, failures
 
 
-@pytest.mark.parametrize(("speed_kmh", "kind", "mu"), [(70.0, "car", 0.7), (70.0, "object", 0.9), (80.0, "car", 0.9)])
-def test_the_evasions_that_side_swiped_now_end_no_worse_than_aeb(speed_kmh: float, kind: str, mu: float) -> None:
-    # Without the bound these hit at 17.0, 17.3 and 19.7 m/s where the
-    # AEB-only car hit at 14.3, 14.2 and 16.8 m/s.
+@pytest.mark.parametrize(
+    ("speed_kmh", "kind", "mu", "side_swipes_without_bound"),
+    [(70.0, "car", 0.7, False), (70.0, "object", 0.9, True), (80.0, "car", 0.9, True)],
+)
+def test_the_evasions_that_side_swiped_now_end_no_worse_than_aeb(
+    speed_kmh: float, kind: str, mu: float, side_swipes_without_bound: bool
+) -> None:
+    # Without the bound (and before the yaw-rate guard) these hit at 17.0,
+    # 17.3 and 19.7 m/s where the AEB-only car hit at 14.3, 14.2 and 16.8 m/s.
     m = aes.simulate(family_scenario(speed_kmh, kind, mu, late=True)).metrics()
     assert m["aeb_baseline_collision"]
     if m["collision"]:
@@ -72,5 +77,10 @@ def test_the_evasions_that_side_swiped_now_end_no_worse_than_aeb(speed_kmh: floa
     off = aes.simulate(
         family_scenario(speed_kmh, kind, mu, late=True).replace({"tuning.tracking_lag_s": 0.0})
     ).metrics()
-    # The bound is what makes the difference (the defect is still there without it).
-    assert off["collision"] and off["impact_speed_mps"] > off["aeb_baseline_impact_speed_mps"] + 1.0
+    if side_swipes_without_bound:
+        # The bound is what makes the difference (the defect is still there without it).
+        assert off["collision"] and off["impact_speed_mps"] > off["aeb_baseline_impact_speed_mps"] + 1.0
+    else:
+        # The yaw-rate guard (control/yaw_guard.rs) keeps this evasion on its
+        # path even without the bound: it avoids.
+        assert off["evasion_side"] is not None and not off["collision"]

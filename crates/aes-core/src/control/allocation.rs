@@ -79,11 +79,30 @@ pub fn allocate_brakes(
     yaw_moment_nm: f64,
     wheel_force_limits_n: [f64; 4],
 ) -> BrakeAllocation {
+    allocate_brakes_with_front_share(
+        vehicle,
+        tuning.brake_split_front,
+        yaw_moment_nm,
+        wheel_force_limits_n,
+    )
+}
+
+/// [`allocate_brakes`] with the front share `front_share` ∈ [0, 1] given
+/// (clamped) instead of `tuning.brake_split_front`; what the front wheel
+/// cannot take goes to the rear wheel of the same side and back.
+#[inline]
+#[must_use]
+pub fn allocate_brakes_with_front_share(
+    vehicle: &Vehicle,
+    front_share: f64,
+    yaw_moment_nm: f64,
+    wheel_force_limits_n: [f64; 4],
+) -> BrakeAllocation {
     let limits = wheel_force_limits_n.map(sane_limit);
     if !yaw_moment_nm.is_finite() || yaw_moment_nm == 0.0 || !(vehicle.track_width_m > 0.0) {
         return BrakeAllocation::default();
     }
-    let i_f = clamp(tuning.brake_split_front, 0.0, 1.0);
+    let i_f = clamp(front_share, 0.0, 1.0);
     let side_force = 2.0 * crate::math::abs(yaw_moment_nm) / vehicle.track_width_m;
     let (front_idx, rear_idx) = if yaw_moment_nm > 0.0 {
         (FL, RL)

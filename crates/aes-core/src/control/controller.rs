@@ -49,6 +49,10 @@
 //!   μ·F_z (load transfer from the measured accelerations), capped by the
 //!   actuator ([`crate::control::allocation`]); `yaw_moment_nm` is the moment
 //!   actually realised.
+//! - Yaw-rate envelope: while the measured |r| exceeds μg/u the yaw moment
+//!   may not turn the car further (a stabilising moment on the outer front
+//!   wheel instead) and the steering may only unwind
+//!   ([`crate::control::yaw_guard`]); inside it the law above is unchanged.
 //! - In [`ControlMode::Braking`] (and whenever the AES does not steer) the
 //!   steering output is the driver's measured angle, passed through; it is the
 //!   disturbance the braking feed-forward compensates.
@@ -63,11 +67,14 @@
 //!   zero brake forces, `fault` names the input. Every output is finite for
 //!   every input.
 
-use super::allocation::{allocate_brakes, wheel_force_limits_n};
+use super::allocation::{allocate_brakes, allocate_brakes_with_front_share, wheel_force_limits_n};
 use super::feedforward::{feedforward, ramp_feedforward, steady_state_sideslip_rad};
 use super::gains::lateral_gains;
 use super::model::error_model;
 use super::tracking::{tracking_errors, Pose2, TrackingErrors};
+use super::yaw_guard::{
+    guard_steering_rad, guard_yaw_moment_nm, yaw_rate_envelope_radps, yaw_rate_excess_radps,
+};
 use super::ControlMode;
 use crate::error::{check_positive, AesError};
 use crate::math::clamp;
@@ -219,7 +226,8 @@ pub struct ControlOutput {
     pub steering_angle_rad: f64,
     /// Yaw moment realised by `brake_forces_n`, N·m, left positive.
     pub yaw_moment_nm: f64,
-    /// Yaw moment the control law asked for, N·m (before allocation).
+    /// Yaw moment the control law asked for, N·m (before allocation; beyond
+    /// the yaw-rate envelope the guarded moment, [`crate::control::yaw_guard`]).
     pub commanded_yaw_moment_nm: f64,
     /// Brake-force magnitudes [fl, fr, rl, rr], N.
     pub brake_forces_n: [f64; 4],
@@ -491,7 +499,26 @@ impl<'c> MotionController<'c> {
             input.accel_y_mps2,
             input.brake_actuator_ok,
         );
-        let alloc = allocate_brakes(v, self.tuning, commanded_moment, limits);
+        // The yaw-rate envelope (ESC-like guard, `yaw_guard`): beyond
+        // r_env = μg/u no moment that turns the car further, a stabilising
+        // one on the outer front wheel instead.
+        let envelope = yaw_rate_envelope_radps(input.mu, u, self.tuning.min_speed_mps);
+        let excess = yaw_rate_excess_radps(input.yaw_rate_radps, envelope);
+        let (commanded_moment, alloc) = match mode {
+            ControlMode::Braking | ControlMode::Combined if excess != 0.0 => {
+                let (assisting, stabilising) =
+                    guard_yaw_moment_nm(commanded_moment, excess, v.yaw_inertia_kgm2);
+                let guarded = assisting + stabilising;
+                (
+                    guarded,
+                    allocate_brakes_with_front_share(v, 1.0, guarded, limits),
+                )
+            }
+            _ => (
+                commanded_moment,
+                allocate_brakes(v, self.tuning, commanded_moment, limits),
+            ),
+        };
 
         let (steering, saturated_steering) = match mode {
             ControlMode::Braking => (ff.0, false),
@@ -522,10 +549,14 @@ impl<'c> MotionController<'c> {
                 // The rate window around the measured angle first, then the
                 // angle limit: the command stays within ±max even when the
                 // measured angle is beyond it (a driver or a glitch).
-                let limited = clamp(
-                    clamp(delta_raw, measured - window, measured + window),
-                    -max,
-                    max,
+                let limited = guard_steering_rad(
+                    clamp(
+                        clamp(delta_raw, measured - window, measured + window),
+                        -max,
+                        max,
+                    ),
+                    measured,
+                    excess,
                 );
                 (limited, limited != delta_raw)
             }

@@ -12,6 +12,7 @@
 //! | [`allocation`]    | yaw moment → four wheel brake forces, friction and actuator limits |
 //! | [`controller`]    | the per-cycle [`MotionController::step`] with saturation           |
 //! | [`stabilisation`] | the hand-back stability bounds and the stabilisation phase after t9 |
+//! | [`yaw_guard`]     | the yaw-rate envelope μg/u of path following (ESC-like guard)        |
 //!
 //! # Conventions
 //! - ISO 8855: x forward, y left, z up; yaw rate r and yaw moment M_z positive
@@ -35,6 +36,7 @@ pub mod gains;
 pub mod model;
 pub mod stabilisation;
 pub mod tracking;
+pub mod yaw_guard;
 
 pub use allocation::{allocate_brakes, wheel_force_limits_n, BrakeAllocation};
 pub use controller::{ControlInput, ControlOutput, ControllerState, MotionController};
