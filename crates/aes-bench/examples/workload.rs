@@ -7,11 +7,13 @@
 //! `ttc` (`time_to_collision_s`, 8 targets), `regulation` (the step 0.5 s
 //! into a manoeuvre), `sweep:P:S:T` (`evaluate_paths` at one point of
 //! `benches/sweep.rs`: P paths per side, S coarse samples, T targets on the
-//! sidewalk scene). Prints a checksum so nothing is optimised away.
+//! sidewalk scene), `worst_case` (the planning cycle of
+//! `benches/worst_case.rs`, every capacity at its bound). Prints a checksum
+//! so nothing is optimised away.
 use std::hint::black_box;
 
 use aes_bench::{plan_input, regulating_aes, scene, warmed_up_aes, Scene};
-use aes_core::aes::StepInput;
+use aes_core::aes::{Aes, AesConfig, StepInput};
 use aes_core::planner::{plan_paths, PathSet};
 use aes_core::ranking::{evaluate_paths, PathEvaluation};
 use aes_core::trigger::{time_to_collision_s, TtcInput};
@@ -74,6 +76,26 @@ fn main() {
                 let mut a = aes.clone();
                 let out = a.step(black_box(&input));
                 checksum += out.steering_angle_rad;
+            }
+        }
+        "worst_case" => {
+            use aes_bench::worst_case;
+            let config = AesConfig::standard(vehicle, worst_case::tuning());
+            let targets = worst_case::targets().expect("targets");
+            let drivable = worst_case::drivable().expect("drivable space");
+            let ego = worst_case::ego();
+            let mut aes = Aes::new(config).expect("aes");
+            for k in 0..3_u32 {
+                let t = f64::from(k) * 0.01;
+                let out = aes.step(&worst_case::input(t, ego, &targets, &drivable));
+                checksum += out.tte_s;
+            }
+            let input = worst_case::input(0.03, ego, &targets, &drivable);
+            for _ in 0..n {
+                let mut a = aes.clone();
+                let out = a.step(black_box(&input));
+                assert_eq!(out.paths_planned, 2 * aes_core::limits::MAX_PATHS_PER_SIDE);
+                checksum += out.tte_s + out.ttc_s;
             }
         }
         other if other.starts_with("sweep:") => {

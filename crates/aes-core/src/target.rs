@@ -356,18 +356,19 @@ impl Trajectory {
         if !(time_s > first.time_s) {
             return (first.x_m, first.y_m, first.heading_rad);
         }
-        for pair in self.points.windows(2) {
-            if let [a, b] = pair {
-                if time_s <= b.time_s {
-                    let f = (time_s - a.time_s) / (b.time_s - a.time_s);
-                    let turn = wrap_angle(b.heading_rad - a.heading_rad);
-                    return (
-                        a.x_m + f * (b.x_m - a.x_m),
-                        a.y_m + f * (b.y_m - a.y_m),
-                        a.heading_rad + f * turn,
-                    );
-                }
-            }
+        // The first pair (a, b) with t ≤ t_b: b is the first point with
+        // t_b ≥ t (times strictly increase, t > t_first so b is not the
+        // first point), found by binary search.
+        let j = self.points.partition_point(|p| p.time_s < time_s);
+        let a = j.checked_sub(1).and_then(|i| self.points.get(i));
+        if let (Some(a), Some(b)) = (a, self.points.get(j)) {
+            let f = (time_s - a.time_s) / (b.time_s - a.time_s);
+            let turn = wrap_angle(b.heading_rad - a.heading_rad);
+            return (
+                a.x_m + f * (b.x_m - a.x_m),
+                a.y_m + f * (b.y_m - a.y_m),
+                a.heading_rad + f * turn,
+            );
         }
         self.points
             .last()
@@ -387,9 +388,20 @@ impl Trajectory {
             yaw_rate_radps: 0.0,
             heading_aligned: false,
         };
-        for pair in self.points.windows(2) {
+        // The segments before the window are a prefix (times strictly
+        // increase): those whose end is before `from_s`; the first segment
+        // that starts after `to_s` ends the overlapping ones. (A NaN bound
+        // skips nothing and ends nothing, as a scan of every segment.)
+        let first = self
+            .points
+            .partition_point(|p| p.time_s < from_s)
+            .saturating_sub(1);
+        for pair in self.points.get(first..).unwrap_or(&[]).windows(2) {
             if let [a, b] = pair {
-                if b.time_s < from_s || a.time_s > to_s {
+                if a.time_s > to_s {
+                    break;
+                }
+                if b.time_s < from_s {
                     continue;
                 }
                 let dt = b.time_s - a.time_s;
@@ -631,6 +643,118 @@ impl TargetSet {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The linear scans that `Trajectory::pose_at` and
+    /// `Trajectory::motion_bound` replaced by a binary search and an early
+    /// exit: the reference they must equal bit for bit.
+    fn scanned_pose(traj: &Trajectory, time_s: f64) -> (f64, f64, f64) {
+        let points = traj.points();
+        let first = points[0];
+        if !(time_s > first.time_s) {
+            return (first.x_m, first.y_m, first.heading_rad);
+        }
+        for pair in points.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            if time_s <= b.time_s {
+                let f = (time_s - a.time_s) / (b.time_s - a.time_s);
+                let turn = wrap_angle(b.heading_rad - a.heading_rad);
+                return (
+                    a.x_m + f * (b.x_m - a.x_m),
+                    a.y_m + f * (b.y_m - a.y_m),
+                    a.heading_rad + f * turn,
+                );
+            }
+        }
+        let l = *points.last().unwrap();
+        (l.x_m, l.y_m, l.heading_rad)
+    }
+
+    fn scanned_bound(traj: &Trajectory, from_s: f64, to_s: f64) -> MotionBound {
+        let mut bound = MotionBound {
+            speed_mps: 0.0,
+            yaw_rate_radps: 0.0,
+            heading_aligned: false,
+        };
+        for pair in traj.points().windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            if b.time_s < from_s || a.time_s > to_s {
+                continue;
+            }
+            let dt = b.time_s - a.time_s;
+            let speed = hypot(b.x_m - a.x_m, b.y_m - a.y_m) / dt;
+            let turn = abs(wrap_angle(b.heading_rad - a.heading_rad)) / dt;
+            if speed > bound.speed_mps {
+                bound.speed_mps = speed;
+            }
+            if turn > bound.yaw_rate_radps {
+                bound.yaw_rate_radps = turn;
+            }
+        }
+        bound
+    }
+
+    /// The binary search and the early exit give the full scans' poses
+    /// and bounds bit for bit: 10⁴ seeded trajectories of 1 to
+    /// `MAX_PREDICTED_POINTS` points, at random times, at the points' own
+    /// times, outside the trajectory, and at NaN / ±∞.
+    #[test]
+    fn trajectory_search_equals_the_full_scan() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(16);
+        let mut points: Vec<TrajectoryPoint, MAX_PREDICTED_POINTS> = Vec::new();
+        let same = |a: (f64, f64, f64), b: (f64, f64, f64)| {
+            a.0.to_bits() == b.0.to_bits()
+                && a.1.to_bits() == b.1.to_bits()
+                && a.2.to_bits() == b.2.to_bits()
+        };
+        for _ in 0..10_000 {
+            points.clear();
+            let n = rng.random_range(1..=MAX_PREDICTED_POINTS);
+            let mut t = rng.random_range(-1.0..1.0);
+            for _ in 0..n {
+                points
+                    .push(TrajectoryPoint {
+                        time_s: t,
+                        x_m: rng.random_range(-50.0..50.0),
+                        y_m: rng.random_range(-50.0..50.0),
+                        heading_rad: rng.random_range(-4.0..4.0),
+                    })
+                    .unwrap();
+                t += if rng.random_bool(0.1) {
+                    1e-9
+                } else {
+                    rng.random_range(0.01..0.5)
+                };
+            }
+            let traj = Trajectory::new(&points).unwrap();
+            let (t_first, t_last) = (points[0].time_s, points.last().unwrap().time_s);
+            let mut times: Vec<f64, 80> = Vec::new();
+            for _ in 0..8 {
+                times
+                    .push(rng.random_range(t_first - 1.0..t_last + 1.0))
+                    .unwrap();
+            }
+            for t in
+                points
+                    .iter()
+                    .map(|p| p.time_s)
+                    .chain([f64::NAN, f64::INFINITY, f64::NEG_INFINITY])
+            {
+                times.push(t).unwrap();
+            }
+            for &a in &times {
+                assert!(same(traj.pose_at(a), scanned_pose(&traj, a)), "{a}");
+                let b = times[rng.random_range(0..times.len())];
+                for (from, to) in [(a, b), (b, a), (a, a)] {
+                    assert_eq!(
+                        traj.motion_bound(from, to),
+                        scanned_bound(&traj, from, to),
+                        "[{from}, {to}]"
+                    );
+                }
+            }
+        }
+    }
 
     /// The tracked pose (cached heading sin/cos, box of τ = 0 reused for an
     /// unchanged heading) is the target's own pose, bit for bit.
