@@ -188,6 +188,9 @@ def test_ego_takes_the_catalog_cars_box_and_the_protocols_lane() -> None:
     assert imp.document["ego"]["lateral_offset_m"] == -14.0  # centre of lane -1 (28 m wide)
     # The open 56 m test surface, cut to the 30 m band the AES's drivable space holds.
     assert sc.road["left_edge_m"] == 1.0 and sc.road["right_edge_m"] == -28.0
+    # Two-way, the OpenDRIVE reference line between the directions; the phantom's speed left at its default.
+    assert sc.road["one_way"] is False and sc.road["centre_line_m"] == 0.0 and sc.road["oncoming_speed_mps"] is None
+    assert sc.replace({"road.one_way": True}).road["one_way"] is True
     r = aes.simulate(sc, baseline=False)
     assert "status.aes.adapter_no_drivable_space" not in r.series or not r.series["status.aes.adapter_no_drivable_space"].any()
     assert "status.aes.state" in r.series

@@ -357,3 +357,12 @@ def test_cli_sweep_resumes_from_its_journal(short, tmp_path, capsys):
     pd.testing.assert_frame_equal(pd.read_csv(out), full)
     assert main(["sweep", str(scenario), "--param", "ego.speed_mps"]) == 2
     assert main(["sweep", str(scenario), "--param", "ego.speedmps=1,2", "--no-progress"]) == 2
+
+
+def test_scenario_road_reports_the_directions_of_travel() -> None:
+    sc = aes.Scenario.from_catalog("vru-crossing")
+    # The catalog's test track is one-way; defaults read as None.
+    assert sc.road["one_way"] is True
+    assert sc.road["centre_line_m"] is None and sc.road["oncoming_speed_mps"] is None
+    two_way = sc.replace({"road.one_way": False, "road.centre_line_m": 1.75, "road.oncoming_speed_mps": 20.0})
+    assert (two_way.road["one_way"], two_way.road["centre_line_m"], two_way.road["oncoming_speed_mps"]) == (False, 1.75, 20.0)

@@ -831,11 +831,15 @@ class Scenario:
         `occludes`.
         """
     @property
-    def road(self) -> builtins.dict[builtins.str, builtins.float]:
+    def road(self) -> builtins.dict[builtins.str, typing.Any]:
         r"""
         The road: `left_edge_m`, `right_edge_m` (lateral offsets d of the
         edges from the reference line, m), `lane_width_m`,
-        `curvature_per_m`, `friction_coefficient`.
+        `curvature_per_m`, `friction_coefficient`, and the directions of
+        travel: `one_way` (bool), `centre_line_m` and `oncoming_speed_mps`
+        (None where the file leaves the default: the left edge of the ego's
+        starting lane, and the ego's initial speed but at least 50 km/h;
+        `docs/scenarios.md`).
         """
     @property
     def driver(self) -> builtins.dict[builtins.str, typing.Any]:

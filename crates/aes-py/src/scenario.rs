@@ -352,9 +352,13 @@ impl PyScenario {
 
     /// The road: `left_edge_m`, `right_edge_m` (lateral offsets d of the
     /// edges from the reference line, m), `lane_width_m`,
-    /// `curvature_per_m`, `friction_coefficient`.
+    /// `curvature_per_m`, `friction_coefficient`, and the directions of
+    /// travel: `one_way` (bool), `centre_line_m` and `oncoming_speed_mps`
+    /// (None where the file leaves the default: the left edge of the ego's
+    /// starting lane, and the ego's initial speed but at least 50 km/h;
+    /// `docs/scenarios.md`).
     #[getter]
-    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, builtins.float]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
+    #[gen_stub(override_return_type(type_repr = "builtins.dict[builtins.str, typing.Any]", imports = ("builtins", "typing", "numpy", "numpy.typing")))]
     fn road<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let r = &self.inner.road;
         let d = PyDict::new(py);
@@ -363,6 +367,9 @@ impl PyScenario {
         d.set_item("lane_width_m", r.lane_width_m)?;
         d.set_item("curvature_per_m", r.curvature_per_m)?;
         d.set_item("friction_coefficient", r.friction_coefficient)?;
+        d.set_item("one_way", r.one_way)?;
+        d.set_item("centre_line_m", r.centre_line_m)?;
+        d.set_item("oncoming_speed_mps", r.oncoming_speed_mps)?;
         Ok(d)
     }
 
