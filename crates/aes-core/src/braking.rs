@@ -161,11 +161,7 @@ pub fn braked_path(
     if let Some(last) = breakpoints.last_mut() {
         last.time_s = duration;
     }
-    let side = if curvature_per_m - road_curvature_per_m >= 0.0 {
-        Side::Left
-    } else {
-        Side::Right
-    };
+    let side = Side::of_turn(curvature_per_m, road_curvature_per_m);
     Path::from_breakpoints(side, breakpoints, heading_rad, road_curvature_per_m)
 }
 

@@ -250,11 +250,7 @@ pub fn no_intervention_path(
     if let Some(knee) = breakpoints.get_mut(1) {
         knee.time_s = t_knee;
     }
-    let side = if curvature_per_m - road_curvature_per_m >= 0.0 {
-        Side::Left
-    } else {
-        Side::Right
-    };
+    let side = Side::of_turn(curvature_per_m, road_curvature_per_m);
     Path::from_breakpoints(side, breakpoints, heading_rad, road_curvature_per_m)
 }
 

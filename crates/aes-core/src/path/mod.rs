@@ -94,6 +94,18 @@ impl Side {
             Self::Right => Self::Left,
         }
     }
+
+    /// The side a path of curvature `curvature_per_m` turns to on a road of
+    /// curvature `road_curvature_per_m`: left at or above the road's
+    /// curvature, right below it (and for a NaN).
+    #[inline]
+    pub(crate) fn of_turn(curvature_per_m: f64, road_curvature_per_m: f64) -> Self {
+        if curvature_per_m - road_curvature_per_m >= 0.0 {
+            Self::Left
+        } else {
+            Self::Right
+        }
+    }
 }
 
 /// One breakpoint t_k of a path.
@@ -392,13 +404,8 @@ impl Path {
         if let Some(first) = breakpoints.first_mut() {
             first.time_s = 0.0;
         }
-        let side = if curvature_per_m - road_curvature_per_m >= 0.0 {
-            Side::Left
-        } else {
-            Side::Right
-        };
         Ok(Self::build(
-            side,
+            Side::of_turn(curvature_per_m, road_curvature_per_m),
             breakpoints,
             heading_rad,
             road_curvature_per_m,
