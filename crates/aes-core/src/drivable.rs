@@ -460,6 +460,24 @@ impl DrivableSpace {
             0.0
         };
         let grid = TimeGrid::new(clamp(start_time_s, 0.0, end), end, tuning.coarse_dt_s);
+        self.first_exit_s(path, vehicle, &grid, |_| false)
+    }
+
+    /// The sample loop of [`DrivableSpace::check_path_between`] and
+    /// [`DrivableSpace::check_path_monitored`] over `grid`: the start of the
+    /// first interval whose swept bare body leaves the space (of a
+    /// one-sample grid, the sample's time if its body is outside), or
+    /// `None`; after t9 it stops with `None` where the body reaches the far
+    /// end. An interval ending at a sample time t with `unchecked(t)` counts
+    /// as inside without a check.
+    #[inline]
+    fn first_exit_s(
+        &self,
+        path: &Path,
+        vehicle: &Vehicle,
+        grid: &TimeGrid,
+        unchecked: impl Fn(f64) -> bool,
+    ) -> Option<f64> {
         let radius = body_radius_m(vehicle);
         let t9 = path.duration_s();
         let mut previous: Option<(PathSample, Obb)> = None;
@@ -473,13 +491,16 @@ impl DrivableSpace {
             }
             let inside = match &previous {
                 None => grid.len() != 1 || self.contains_obb(&body),
-                Some((sample_prev, body_prev)) => self.interval_inside(
-                    path,
-                    vehicle,
-                    radius,
-                    (sample_prev, body_prev),
-                    (&sample, &body),
-                ),
+                Some((sample_prev, body_prev)) => {
+                    unchecked(t)
+                        || self.interval_inside(
+                            path,
+                            vehicle,
+                            radius,
+                            (sample_prev, body_prev),
+                            (&sample, &body),
+                        )
+                }
             };
             if !inside {
                 return Some(previous.map_or(t, |(p, _)| p.time_s));
@@ -521,36 +542,8 @@ impl DrivableSpace {
         let end = crate::collision::path_check::check_end_time_s(path, tuning);
         let now = clamp(now_s, 0.0, end);
         let grid = TimeGrid::new(0.0, end, tuning.coarse_dt_s);
-        let radius = body_radius_m(vehicle);
-        let t9 = path.duration_s();
-        let mut previous: Option<(PathSample, Obb)> = None;
-        for t in grid.times() {
-            let sample = path.sample_at(t);
-            let body = ego_body_at(&sample, vehicle, 0.0);
-            if t > t9 && self.reaches_far_end(&body) {
-                // As in `check_path_between`: nothing is known beyond the
-                // perceived space.
-                return None;
-            }
-            let inside = match &previous {
-                None => grid.len() != 1 || self.contains_obb(&body),
-                Some((sample_prev, body_prev)) => {
-                    !(t > now)
-                        || self.interval_inside(
-                            path,
-                            vehicle,
-                            radius,
-                            (sample_prev, body_prev),
-                            (&sample, &body),
-                        )
-                }
-            };
-            if !inside {
-                return Some(previous.map_or(t, |(p, _)| p.time_s));
-            }
-            previous = Some((sample, body));
-        }
-        None
+        // Only the intervals that end after now are checked.
+        self.first_exit_s(path, vehicle, &grid, |t| !(t > now))
     }
 
     /// One interval of [`DrivableSpace::check_path_from`]: whether the

@@ -145,6 +145,20 @@ pub struct PathCollision {
 }
 
 impl PathCollision {
+    /// Nothing checked yet on `grid`: no collision, no decision, +∞ apart.
+    #[inline]
+    fn clear_on(grid: TimeGrid) -> Self {
+        Self {
+            first_collision_time_s: None,
+            first_collision_earliest_s: None,
+            target_index: None,
+            counts: StageCounts::default(),
+            min_distance_m: f64::INFINITY,
+            min_distance_per_sample_m: Vec::new(),
+            grid,
+        }
+    }
+
     /// Whether a collision was found.
     #[must_use]
     pub fn collides(&self) -> bool {
@@ -467,23 +481,44 @@ fn check_path_span(
     };
     let start = clamp(start_time_s, 0.0, end);
     let grid = TimeGrid::new(start, end, tuning.coarse_dt_s);
-    let h = grid.half_window_s();
-    let mut result = PathCollision {
-        first_collision_time_s: None,
-        first_collision_earliest_s: None,
-        target_index: None,
-        counts: StageCounts::default(),
-        min_distance_m: f64::INFINITY,
-        min_distance_per_sample_m: Vec::new(),
-        grid,
-    };
+    let result = PathCollision::clear_on(grid);
+    check_samples(
+        path,
+        vehicle,
+        targets,
+        (grid.times(), start),
+        margins_m,
+        heading_uncertainty_rad,
+        result,
+    )
+}
+
+/// The coarse samples of `path` at the grid times `times` (each with its
+/// window ±h of `result.grid`) against `targets` predicted at
+/// τ = t − `from_s` and widened for a heading uncertainty
+/// `heading_uncertainty_rad`, the ego inflated by `margins_m`
+/// ([`ego_boxes_from`]): the decisions, the nearest distance per sample
+/// and, at the first sample that may collide (where it stops), the
+/// collision, recorded in `result`. The sample loop of [`check_path_span`]
+/// (from its start) and of [`check_path_monitored`] (from now).
+#[inline]
+fn check_samples(
+    path: &Path,
+    vehicle: &Vehicle,
+    targets: &TargetSet,
+    (times, from_s): (impl Iterator<Item = f64>, f64),
+    margins_m: (f64, f64),
+    heading_uncertainty_rad: f64,
+    mut result: PathCollision,
+) -> PathCollision {
+    let h = result.grid.half_window_s();
     let uncertainty = HeadingUncertainty::new(heading_uncertainty_rad);
     let mut instants: Vec<TargetInstant, { crate::limits::MAX_TARGETS }> = Vec::new();
-    for t in grid.times() {
+    for t in times {
         let sample = path.sample_at(t);
         let bare = ego_body_at(&sample, vehicle, 0.0);
         let (bare, ego) = ego_boxes_from(path, &sample, &bare, vehicle, margins_m, h);
-        let tau = t - start;
+        let tau = t - from_s;
         instants.clear();
         for tracked in targets.iter() {
             // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
@@ -505,7 +540,7 @@ fn check_path_span(
         }
         if let Some(index) = hit {
             result.first_collision_time_s = Some(t);
-            result.first_collision_earliest_s = Some(if t - h > start { t - h } else { start });
+            result.first_collision_earliest_s = Some(if t - h > from_s { t - h } else { from_s });
             result.target_index = Some(index);
             break;
         }
@@ -549,21 +584,12 @@ pub fn check_path_monitored(
     let end = check_end_time_s(path, tuning);
     let now = clamp(now_s, 0.0, end);
     let grid = TimeGrid::new(0.0, end, tuning.coarse_dt_s);
-    let h = grid.half_window_s();
     let margin = if margin_m.is_finite() && margin_m > 0.0 {
         margin_m
     } else {
         0.0
     };
-    let mut result = PathCollision {
-        first_collision_time_s: None,
-        first_collision_earliest_s: None,
-        target_index: None,
-        counts: StageCounts::default(),
-        min_distance_m: f64::INFINITY,
-        min_distance_per_sample_m: Vec::new(),
-        grid,
-    };
+    let mut result = PathCollision::clear_on(grid);
     // 1. Now, exactly.
     let sample_now = path.sample_at(now);
     let body_now = PreparedObb::new(ego_body_at(&sample_now, vehicle, margin));
@@ -579,39 +605,15 @@ pub fn check_path_monitored(
         }
     }
     // 2. The accepted grid's samples from now on.
-    let uncertainty = HeadingUncertainty::new(tuning.target_heading_uncertainty_rad);
-    let mut instants: Vec<TargetInstant, { crate::limits::MAX_TARGETS }> = Vec::new();
-    for t in grid.times().filter(|t| *t >= now) {
-        let sample = path.sample_at(t);
-        let bare = ego_body_at(&sample, vehicle, 0.0);
-        let (bare, ego) = ego_boxes_from(path, &sample, &bare, vehicle, (margin, 0.0), h);
-        let tau = t - now;
-        instants.clear();
-        for tracked in targets.iter() {
-            // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
-            // stops early.
-            if instants
-                .push(TargetInstant::new(tracked, tau, h, &uncertainty))
-                .is_err()
-            {
-                break;
-            }
-        }
-        let (hit, nearest) = check_sample(&bare, &ego, &instants, &mut result.counts);
-        // Capacity: the grid has at most MAX_COARSE_SAMPLES samples, so the
-        // record is complete.
-        result.min_distance_per_sample_m.push(nearest).ok();
-        if nearest < result.min_distance_m {
-            result.min_distance_m = nearest;
-        }
-        if let Some(index) = hit {
-            result.first_collision_time_s = Some(t);
-            result.first_collision_earliest_s = Some(if t - h > now { t - h } else { now });
-            result.target_index = Some(index);
-            break;
-        }
-    }
-    result
+    check_samples(
+        path,
+        vehicle,
+        targets,
+        (grid.times().filter(|t| *t >= now), now),
+        (margin, 0.0),
+        tuning.target_heading_uncertainty_rad,
+        result,
+    )
 }
 
 #[cfg(test)]
