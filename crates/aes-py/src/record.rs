@@ -16,9 +16,14 @@
 //!   `python/aes/_core.pyi` is generated (`src/bin/stub_gen.rs`).
 //!
 //! `derived` fields are read-only getters computed from the value; they are
-//! neither in `to_dict()` nor in `__repr__`. Methods that are not about the
-//! fields (the constructor, `from_toml`, `pose_at`, …) are written out in
-//! `methods { … }` and pasted into the same `#[pymethods]` block.
+//! neither in `to_dict()` nor in `__repr__`. The methods every value class
+//! has alike come from the declaration too: `keywords(...)` makes the
+//! keyword constructor and `replace` ([`crate::config::apply_keywords`]),
+//! `replace = all_fields` the `replace` of a class with its own
+//! constructor, and `value { eq; hash; pickle; }` `__eq__`, `__hash__` and
+//! `__getnewargs_ex__`. Methods that are not about the fields (`standard`,
+//! `from_toml`, `pose_at`, …) are written out in `methods { … }` and pasted
+//! into the same `#[pymethods]` block, before those.
 //!
 //! Adding a field to a type is one more line in its declaration.
 
@@ -210,57 +215,30 @@ macro_rules! py_record {
             }
         }
 
-        $crate::record::py_record!(@methods $ty
+        $crate::record::py_record!(@methods $ty $s $py
             [
+                $([getter [$($doc)*] [$($stub)?] $name [$fty] [$get]])*
+                $($([getter [$($hdoc)*] [$($hstub)?] $hname [$hty] [$hget]])*)?
+                $($([getter [$($ddoc)*] [$($dstub)?] $dname [$dty] [$dget]])*)?
+                [written {
+                    /// The fields as a dict.
+                    #[gen_stub(override_return_type(type_repr = "dict[str, typing.Any]", imports = ("typing",)))]
+                    #[allow(clippy::wrong_self_convention)]
+                    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+                        self.field_dict(py)
+                    }
+
+                    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                        $crate::record::repr_of::<Self>(&self.field_dict(py)?)
+                    }
+
+                    $($methods)*
+                }]
                 $([keywords $kwmode [$($kwdefault)?] [$validate]])?
                 $([replace $replace [$($rdoc)*]])?
                 $($([$vflag [$($vdoc)*]])*)?
             ]
-            {
-                $(
-                    $(#[doc = $doc])*
-                    #[getter]
-                    $(#[gen_stub(override_return_type(type_repr = $stub, imports = ("typing", "numpy", "numpy.typing")))])?
-                    #[allow(unused_variables)]
-                    fn $name(&self, $py: Python<'_>) -> PyResult<$fty> {
-                        let $s = self;
-                        Ok($get)
-                    }
-                )*
-                $($(
-                    $(#[doc = $hdoc])*
-                    #[getter]
-                    $(#[gen_stub(override_return_type(type_repr = $hstub, imports = ("typing", "numpy", "numpy.typing")))])?
-                    #[allow(unused_variables)]
-                    fn $hname(&self, $py: Python<'_>) -> PyResult<$hty> {
-                        let $s = self;
-                        Ok($hget)
-                    }
-                )*)?
-                $($(
-                    $(#[doc = $ddoc])*
-                    #[getter]
-                    $(#[gen_stub(override_return_type(type_repr = $dstub, imports = ("typing", "numpy", "numpy.typing")))])?
-                    #[allow(unused_variables)]
-                    fn $dname(&self, $py: Python<'_>) -> PyResult<$dty> {
-                        let $s = self;
-                        Ok($dget)
-                    }
-                )*)?
-
-                /// The fields as a dict.
-                #[gen_stub(override_return_type(type_repr = "dict[str, typing.Any]", imports = ("typing",)))]
-                #[allow(clippy::wrong_self_convention)]
-                fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
-                    self.field_dict(py)
-                }
-
-                fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-                    $crate::record::repr_of::<Self>(&self.field_dict(py)?)
-                }
-
-                $($methods)*
-            }
+            {}
         );
     };
 
@@ -270,18 +248,40 @@ macro_rules! py_record {
 
     // The `#[pymethods]` block: the getters and the written methods, then
     // one method group per item of the declaration (munched one by one).
-    (@methods $ty:ident [] { $($body:tt)* }) => {
+    (@methods $ty:ident $s:ident $py:ident [] { $($body:tt)* }) => {
         #[pyo3_stub_gen::derive::gen_stub_pymethods]
         #[pymethods]
         impl $ty {
             $($body)*
         }
     };
+    // A getter with the field's doc (and stub type).
+    (@methods $ty:ident $s:ident $py:ident
+        [[getter [$($doc:literal)*] [$($stub:literal)?] $name:ident [$fty:ty] [$get:expr]] $($rest:tt)*]
+        { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty $s $py [$($rest)*] {
+            $($body)*
+
+            $(#[doc = $doc])*
+            #[getter]
+            $(#[gen_stub(override_return_type(type_repr = $stub, imports = ("typing", "numpy", "numpy.typing")))])?
+            #[allow(unused_variables)]
+            fn $name(&self, $py: Python<'_>) -> PyResult<$fty> {
+                let $s = self;
+                Ok($get)
+            }
+        });
+    };
+    // `to_dict`, `__repr__` and the methods written in the declaration.
+    (@methods $ty:ident $s:ident $py:ident [[written { $($written:tt)* }] $($rest:tt)*]
+        { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty $s $py [$($rest)*] { $($body)* $($written)* });
+    };
     // `keywords(...)`: `__new__(**fields)` on the base, `replace(**changes)`
     // on the value, both validated.
-    (@methods $ty:ident [[keywords $kwmode:ident [$kwdefault:expr] [$validate:expr]] $($rest:tt)*]
+    (@methods $ty:ident $s:ident $py:ident [[keywords $kwmode:ident [$kwdefault:expr] [$validate:expr]] $($rest:tt)*]
         { $($body:tt)* }) => {
-        $crate::record::py_record!(@methods $ty [$($rest)*] {
+        $crate::record::py_record!(@methods $ty $s $py [$($rest)*] {
             $($body)*
 
             #[new]
@@ -304,8 +304,8 @@ macro_rules! py_record {
     };
     // `replace = all_fields`: the constructor called with the fields and the
     // changes as keywords (so it validates them).
-    (@methods $ty:ident [[replace all_fields [$($rdoc:literal)*]] $($rest:tt)*] { $($body:tt)* }) => {
-        $crate::record::py_record!(@methods $ty [$($rest)*] {
+    (@methods $ty:ident $s:ident $py:ident [[replace all_fields [$($rdoc:literal)*]] $($rest:tt)*] { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty $s $py [$($rest)*] {
             $($body)*
 
             $(#[doc = $rdoc])*
@@ -323,8 +323,8 @@ macro_rules! py_record {
             }
         });
     };
-    (@methods $ty:ident [[eq []] $($rest:tt)*] { $($body:tt)* }) => {
-        $crate::record::py_record!(@methods $ty [$($rest)*] {
+    (@methods $ty:ident $s:ident $py:ident [[eq []] $($rest:tt)*] { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty $s $py [$($rest)*] {
             $($body)*
 
             #[gen_stub(skip)]
@@ -336,8 +336,8 @@ macro_rules! py_record {
             }
         });
     };
-    (@methods $ty:ident [[hash []] $($rest:tt)*] { $($body:tt)* }) => {
-        $crate::record::py_record!(@methods $ty [$($rest)*] {
+    (@methods $ty:ident $s:ident $py:ident [[hash []] $($rest:tt)*] { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty $s $py [$($rest)*] {
             $($body)*
 
             fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
@@ -345,8 +345,8 @@ macro_rules! py_record {
             }
         });
     };
-    (@methods $ty:ident [[pickle [$($pdoc:literal)*]] $($rest:tt)*] { $($body:tt)* }) => {
-        $crate::record::py_record!(@methods $ty [$($rest)*] {
+    (@methods $ty:ident $s:ident $py:ident [[pickle [$($pdoc:literal)*]] $($rest:tt)*] { $($body:tt)* }) => {
+        $crate::record::py_record!(@methods $ty $s $py [$($rest)*] {
             $($body)*
 
             $(#[doc = $pdoc])*
