@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -564,24 +564,31 @@ def save_path_states(filename: str | os.PathLike[str], result: SimulationResult,
     figure.savefig(os.fspath(filename), dpi=dpi)
 
 
-def save_inputs(filename: str | os.PathLike[str], result: SimulationResult, *, dpi: int = 110) -> None:
-    """Writes :func:`plot_inputs` to a PNG."""
+def _save_three_panels(
+    filename: str | os.PathLike[str],
+    result: SimulationResult,
+    plot: Callable[[list[Axes], SimulationResult], None],
+    what: str,
+    dpi: int,
+) -> None:
+    """Writes ``plot`` of ``result`` on three stacked panels to a PNG,
+    titled with the scenario's name and ``what``."""
     figure = _new_figure(10.0, 6.5)
     axes = list(figure.subplots(3, 1, sharex=True))
-    plot_inputs(axes, result)
-    figure.suptitle(f"{result.scenario.name}: yaw rate, road-wheel angle, brake torques", fontsize="medium")
+    plot(axes, result)
+    figure.suptitle(f"{result.scenario.name}: {what}", fontsize="medium")
     figure.subplots_adjust(left=0.12, right=0.97, top=0.92, bottom=0.08, hspace=0.3)
     figure.savefig(os.fspath(filename), dpi=dpi)
+
+
+def save_inputs(filename: str | os.PathLike[str], result: SimulationResult, *, dpi: int = 110) -> None:
+    """Writes :func:`plot_inputs` to a PNG."""
+    _save_three_panels(filename, result, plot_inputs, "yaw rate, road-wheel angle, brake torques", dpi)
 
 
 def save_dynamics(filename: str | os.PathLike[str], result: SimulationResult, *, dpi: int = 110) -> None:
     """Writes :func:`plot_dynamics` to a PNG."""
-    figure = _new_figure(10.0, 6.5)
-    axes = list(figure.subplots(3, 1, sharex=True))
-    plot_dynamics(axes, result)
-    figure.suptitle(f"{result.scenario.name}: speed, accelerations, distance (AES and AEB only)", fontsize="medium")
-    figure.subplots_adjust(left=0.12, right=0.97, top=0.92, bottom=0.08, hspace=0.3)
-    figure.savefig(os.fspath(filename), dpi=dpi)
+    _save_three_panels(filename, result, plot_dynamics, "speed, accelerations, distance (AES and AEB only)", dpi)
 
 
 def save_figures(prefix: str | os.PathLike[str], result: SimulationResult, *, dpi: int = 110) -> list[str]:
