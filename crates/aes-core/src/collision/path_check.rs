@@ -463,6 +463,64 @@ pub fn evasive_lateral_allowance_m(path: &Path, tuning: &Tuning) -> f64 {
     }
 }
 
+/// The sample loop of [`check_path_span`] (from its start) and of
+/// [`check_path_monitored`] (from now): the coarse samples of `path` at the
+/// grid times `times`, each with its window ±`h`, against `targets`
+/// predicted at τ = t − `from_s` and widened for a heading uncertainty
+/// `uncertainty_rad`, the ego inflated by `margins_m`
+/// ([`ego_boxes_from`]); the decisions, the nearest distance per sample and,
+/// at the first sample that may collide (where it stops), the collision go
+/// into the [`PathCollision`] `result`. A macro rather than a function so
+/// that each check keeps the loop in its own body, compiled as before (the
+/// shared function moved the instruction counts of `benches/instructions.rs`
+/// by about 0.1 %).
+macro_rules! check_samples {
+    (
+        ($path:expr, $vehicle:expr, $targets:expr),
+        $times:expr,
+        $from_s:expr,
+        ($h:expr, $margins_m:expr, $uncertainty_rad:expr),
+        $result:ident
+    ) => {{
+        let h: f64 = $h;
+        let from_s: f64 = $from_s;
+        let uncertainty = HeadingUncertainty::new($uncertainty_rad);
+        let mut instants: Vec<TargetInstant, { crate::limits::MAX_TARGETS }> = Vec::new();
+        for t in $times {
+            let sample = $path.sample_at(t);
+            let bare = ego_body_at(&sample, $vehicle, 0.0);
+            let (bare, ego) = ego_boxes_from($path, &sample, &bare, $vehicle, $margins_m, h);
+            let tau = t - from_s;
+            instants.clear();
+            for tracked in $targets.iter() {
+                // Capacity: a TargetSet holds at most MAX_TARGETS, so this
+                // never stops early.
+                if instants
+                    .push(TargetInstant::new(tracked, tau, h, &uncertainty))
+                    .is_err()
+                {
+                    break;
+                }
+            }
+            let (hit, nearest) = check_sample(&bare, &ego, &instants, &mut $result.counts);
+            // Capacity: the grid has at most MAX_COARSE_SAMPLES samples, so
+            // the record is complete (were it full, the sample would still
+            // be checked, only its distance not recorded).
+            $result.min_distance_per_sample_m.push(nearest).ok();
+            if nearest < $result.min_distance_m {
+                $result.min_distance_m = nearest;
+            }
+            if let Some(index) = hit {
+                $result.first_collision_time_s = Some(t);
+                $result.first_collision_earliest_s =
+                    Some(if t - h > from_s { t - h } else { from_s });
+                $result.target_index = Some(index);
+                break;
+            }
+        }
+    }};
+}
+
 /// [`check_path_until`] over (start, end) with the targets widened for a
 /// heading uncertainty `heading_uncertainty_rad` (0: nominal prediction).
 fn check_path_span(
@@ -481,70 +539,15 @@ fn check_path_span(
     };
     let start = clamp(start_time_s, 0.0, end);
     let grid = TimeGrid::new(start, end, tuning.coarse_dt_s);
-    let result = PathCollision::clear_on(grid);
-    check_samples(
-        path,
-        vehicle,
-        targets,
-        (grid.times(), start),
-        margins_m,
-        heading_uncertainty_rad,
-        result,
-    )
-}
-
-/// The coarse samples of `path` at the grid times `times` (each with its
-/// window ±h of `result.grid`) against `targets` predicted at
-/// τ = t − `from_s` and widened for a heading uncertainty
-/// `heading_uncertainty_rad`, the ego inflated by `margins_m`
-/// ([`ego_boxes_from`]): the decisions, the nearest distance per sample
-/// and, at the first sample that may collide (where it stops), the
-/// collision, recorded in `result`. The sample loop of [`check_path_span`]
-/// (from its start) and of [`check_path_monitored`] (from now).
-#[inline]
-fn check_samples(
-    path: &Path,
-    vehicle: &Vehicle,
-    targets: &TargetSet,
-    (times, from_s): (impl Iterator<Item = f64>, f64),
-    margins_m: (f64, f64),
-    heading_uncertainty_rad: f64,
-    mut result: PathCollision,
-) -> PathCollision {
-    let h = result.grid.half_window_s();
-    let uncertainty = HeadingUncertainty::new(heading_uncertainty_rad);
-    let mut instants: Vec<TargetInstant, { crate::limits::MAX_TARGETS }> = Vec::new();
-    for t in times {
-        let sample = path.sample_at(t);
-        let bare = ego_body_at(&sample, vehicle, 0.0);
-        let (bare, ego) = ego_boxes_from(path, &sample, &bare, vehicle, margins_m, h);
-        let tau = t - from_s;
-        instants.clear();
-        for tracked in targets.iter() {
-            // Capacity: a TargetSet holds at most MAX_TARGETS, so this never
-            // stops early.
-            if instants
-                .push(TargetInstant::new(tracked, tau, h, &uncertainty))
-                .is_err()
-            {
-                break;
-            }
-        }
-        let (hit, nearest) = check_sample(&bare, &ego, &instants, &mut result.counts);
-        // Capacity: the grid has at most MAX_COARSE_SAMPLES samples, so the
-        // record is complete (were it full, the sample would still be
-        // checked, only its distance not recorded).
-        result.min_distance_per_sample_m.push(nearest).ok();
-        if nearest < result.min_distance_m {
-            result.min_distance_m = nearest;
-        }
-        if let Some(index) = hit {
-            result.first_collision_time_s = Some(t);
-            result.first_collision_earliest_s = Some(if t - h > from_s { t - h } else { from_s });
-            result.target_index = Some(index);
-            break;
-        }
-    }
+    let h = grid.half_window_s();
+    let mut result = PathCollision::clear_on(grid);
+    check_samples!(
+        (path, vehicle, targets),
+        grid.times(),
+        start,
+        (h, margins_m, heading_uncertainty_rad),
+        result
+    );
     result
 }
 
@@ -584,6 +587,7 @@ pub fn check_path_monitored(
     let end = check_end_time_s(path, tuning);
     let now = clamp(now_s, 0.0, end);
     let grid = TimeGrid::new(0.0, end, tuning.coarse_dt_s);
+    let h = grid.half_window_s();
     let margin = if margin_m.is_finite() && margin_m > 0.0 {
         margin_m
     } else {
@@ -605,15 +609,14 @@ pub fn check_path_monitored(
         }
     }
     // 2. The accepted grid's samples from now on.
-    check_samples(
-        path,
-        vehicle,
-        targets,
-        (grid.times().filter(|t| *t >= now), now),
-        (margin, 0.0),
-        tuning.target_heading_uncertainty_rad,
-        result,
-    )
+    check_samples!(
+        (path, vehicle, targets),
+        grid.times().filter(|t| *t >= now),
+        now,
+        (h, (margin, 0.0), tuning.target_heading_uncertainty_rad),
+        result
+    );
+    result
 }
 
 #[cfg(test)]
