@@ -395,6 +395,12 @@ def plot_path_states(axes: list[Axes], result: SimulationResult) -> None:
     ax_ttc.set_ylabel("[s]")
     ax_ttc.legend(loc="lower right", fontsize="x-small")
 
+    _finish_time_panels(axes, result, window)
+
+
+def _finish_time_panels(axes: list[Axes], result: SimulationResult, window: tuple[float, float]) -> None:
+    """A column of panels over ``window``: the trigger line, the grid, the
+    common time range and the time axis label at the bottom."""
     _vline(list(axes), result.activation_time_s, "trigger")
     for ax in axes:
         ax.grid(True, linewidth=0.3)
@@ -421,11 +427,7 @@ def plot_inputs(axes: list[Axes], result: SimulationResult) -> None:
         ax_b.plot(t, series[f"brake.{w}.applied_nm"][mask], color=color, label=name)
     ax_b.set_ylabel("brake torque [N·m]")
     ax_b.legend(loc="upper right", fontsize="x-small", ncol=2)
-    _vline(list(axes), result.activation_time_s, "trigger")
-    for ax in axes:
-        ax.grid(True, linewidth=0.3)
-        ax.set_xlim(*window)
-    axes[-1].set_xlabel(_time_label(result, window))
+    _finish_time_panels(axes, result, window)
 
 
 def plot_dynamics(axes: list[Axes], result: SimulationResult) -> None:
