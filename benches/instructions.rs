@@ -70,7 +70,7 @@ const BUDGETS: [Budget; 5] = [
     // Every capacity at its bound (`benches/worst_case.rs`'s planning cycle).
     Budget {
         name: "worst_case",
-        measured: 32_094_488,
+        measured: 32_094_614,
         budget: 1_500_000,
     },
     // Monitoring with targets in range but no threat
