@@ -558,8 +558,11 @@ def main(argv: list[str] | None = None) -> int:
             f"{fmt(co['lateral_offset_at_1s_m'])} | {outcome(co)} | {fmt(co['max_lateral_error_m'])} |"
         )
     w("")
-    w("The full grid (angles 0.03–0.55 rad × rates 0.1–0.7 rad/s, both modes, no collision and no road departure) is")
-    w("`crates/aes-sim/tests/authority.rs`.")
+    w("The full grid (angles 0.03–0.55 rad × rates 0.1–0.7 rad/s, both modes) is the open (ignored) test")
+    w("`crates/aes-sim/tests/authority.rs` (\"more authority never hurts\", issue #12 item 5): no cell collides since the")
+    w("delay compensation reads the planned path ahead (docs/paper-notes.md row 37; before, 12 steering-only cells hit")
+    w("at 18 m/s); 16 of the 48 still leave the road: steering only from 0.1 rad, where the counter-steer saturates the")
+    w("road-wheel rate behind the 0.1 s delay and the servo (up to 6.5 m), and combined at 0.4–0.7 rad/s (≤ 0.18 m).")
     w("")
     mb = mm["braking"]
     w(f"The braking-only AES plans with the differential-braking capability including the lateral load")

@@ -45,11 +45,11 @@ fn lane_change(mode: &str, angle_rad: f64, rate_radps: f64) -> Scenario {
 }
 
 #[test]
-#[ignore = "open (#12 item 5): 25 of the 48 cells fail (docs/paper-notes.md, 'The self-model of the \
-            actuators', the grid): steering-only collides from 0.05 rad / 0.7 rad/s and 0.1 rad up where \
-            no path is feasible in time or the trigger comes too late for the 0.275 s steering system (a \
-            declining AES does not brake yet: items 1-4), and leaves the road by 0.04-2 m; combined \
-            collides at 0.05 rad / 0.1 rad/s and leaves the road by 0.04-1 m at high rates"]
+#[ignore = "open (#12 item 5): 16 of the 48 cells fail, none by a collision (docs/paper-notes.md row \
+            37: before the delay compensation read the planned path ahead, 12 steering-only cells hit at \
+            18 m/s): steering-only leaves the road from 0.1 rad (0.07-6.5 m; the counter-steer saturates the \
+            road-wheel rate behind the 0.1 s delay and the second-order servo), combined by 0.01-0.18 m at \
+            0.4-0.7 rad/s"]
 fn more_steering_authority_never_hurts_on_the_lane_change() {
     let mut failures = Vec::new();
     let mut rows = Vec::new();

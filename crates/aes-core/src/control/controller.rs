@@ -32,10 +32,13 @@
 //! `steering_delay_s` later, so the law acts on the error state predicted T_d
 //! ahead (a model predictor): e(t + T_d) integrated from the measured e(t) by
 //! the error model ė = A·e + B·[δ, M_z] + E·[κ, κ̇] (RK4, steps of at most
-//! 10 ms), with the path's curvature continued as a ramp κ + κ̇·t and the
+//! 10 ms), with the curvature a ramp from κ now to the path's own κ(t + T_d)
+//! (read from the planned path, not extrapolated: an extrapolation sees the
+//! dead segment's κ̇ = 0 and starts every evasion T_d late) and the
 //! road-wheel angle moving from the measured one to the previous command
 //! (the commands in flight), the yaw moment held at its feed-forward; the
-//! feed-forward and references use κ(t + T_d). For T_d = 0 nothing changes.
+//! feed-forward and references use the path's κ(t + T_d) and its rate there.
+//! For T_d = 0 nothing changes.
 //! The planner keeps the path's curvature for T_d after t0 (its dead
 //! segment), so the path asks nothing the delayed car cannot do.
 //!
@@ -152,6 +155,51 @@ fn predict_errors(
         }
     }
     e
+}
+
+/// The path's curvature and its time rate `delay_s` after the reference
+/// point of `errors` along `samples` (linear between samples, as the
+/// tracking interpolates), 1/m and 1/(m·s): the curvature the car must
+/// have when a command issued now reaches the servo. Beyond the last sample
+/// (or with no usable sample) the last one's curvature, rate 0; before the
+/// search finds the time, the tracking's own κ (extrapolated `kappa_dot`).
+/// The search starts at the reference point's sample and stops at the
+/// first sample at or past the time: T_d/(sample step) + 1 samples (the
+/// delay is validated ≤ 0.5 s), never more than the slice holds.
+fn curvature_ahead(
+    samples: &[PathSample],
+    errors: &TrackingErrors,
+    delay_s: f64,
+    kappa_dot: f64,
+) -> (f64, f64) {
+    let fallback = (errors.path_curvature_per_m + kappa_dot * delay_s, kappa_dot);
+    let target = errors.path_time_s + delay_s;
+    if !target.is_finite() {
+        return fallback;
+    }
+    let start = errors.sample_index;
+    let mut previous: Option<&PathSample> = None;
+    for sample in samples.iter().skip(start) {
+        if let Some(a) = previous {
+            if sample.time_s >= target {
+                let span = sample.time_s - a.time_s;
+                if !(span > 0.0) {
+                    return (sample.curvature_per_m, 0.0);
+                }
+                let w = clamp((target - a.time_s) / span, 0.0, 1.0);
+                let rate = (sample.curvature_per_m - a.curvature_per_m) / span;
+                return (
+                    a.curvature_per_m + w * (sample.curvature_per_m - a.curvature_per_m),
+                    rate,
+                );
+            }
+        }
+        previous = Some(sample);
+    }
+    match previous {
+        Some(last) if last.time_s <= target => (last.curvature_per_m, 0.0),
+        _ => fallback,
+    }
 }
 
 /// The motion controller: a view of the validated vehicle and tuning it
@@ -426,23 +474,28 @@ impl<'c> MotionController<'c> {
             ControlMode::Steering | ControlMode::Combined => v.steering_delay_s,
             ControlMode::Braking => 0.0,
         };
-        let (kappa, e_raw) = if delay > 0.0 {
+        let (kappa, kappa_dot, e_raw) = if delay > 0.0 {
             let kappa_now = errors.path_curvature_per_m;
             let measured = finite_or(input.driver_steering_angle_rad, previous);
             let ff_now = feedforward(v, u, kappa_now, mode, measured)?;
             let em = error_model(v, u_g)?;
+            // The path's own curvature T_d ahead (it is planned: no need
+            // to extrapolate the present one; extrapolating would see the
+            // dead segment's κ̇ = 0 and start the ramp T_d late).
+            let (kappa_ahead, kappa_dot_ahead) =
+                curvature_ahead(input.path_samples, &errors, delay, kappa_dot);
             let predicted = predict_errors(
                 &em,
                 e_measured,
-                [kappa_now, kappa_dot],
+                [kappa_now, (kappa_ahead - kappa_now) / delay],
                 measured,
                 previous,
                 ff_now.1,
                 delay,
             );
-            (kappa_now + kappa_dot * delay, predicted)
+            (kappa_ahead, kappa_dot_ahead, predicted)
         } else {
-            (errors.path_curvature_per_m, e_measured)
+            (errors.path_curvature_per_m, kappa_dot, e_measured)
         };
         let ff = feedforward(v, u, kappa, mode, input.driver_steering_angle_rad)?;
         let ramp = ramp_feedforward(v, u_g, mode)?;
