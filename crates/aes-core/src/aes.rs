@@ -103,12 +103,13 @@
 //! # Ok::<(), aes_core::AesError>(())
 //! ```
 
+mod accessors;
 mod emergency;
+mod facts;
 mod phases;
 
 use heapless::Vec;
 
-use crate::capability::Scenario;
 use crate::conditioning::{Conditioning, TimeState};
 use crate::control::stabilisation::StabilisationState;
 use crate::control::{ControlMode, ControllerState};
@@ -124,6 +125,7 @@ use crate::selection::FinePath;
 use crate::state_machine::{AesState, Check, Events, StateMachine, StateMachineState};
 use crate::target::TargetSet;
 use crate::trigger::TriggerDecision;
+use facts::{odometry_from_vehicle, scenario_for, Health, Monitored, Planned};
 use phases::available_mode;
 
 pub use crate::conditioning::{
@@ -180,60 +182,6 @@ pub struct Aes {
     braking_latch: BrakingLatch,
 }
 
-/// The facts of the inputs and actuators that every phase reads.
-#[derive(Clone, Copy, Debug)]
-struct Health {
-    /// Inputs valid and perception fresh: the targets can be used.
-    usable: bool,
-    steer_ok: bool,
-    brake_ok: bool,
-    /// The actuation a manoeuvre can still use (None: neither).
-    mode: Option<ControlMode>,
-    /// The mode planned for (the configured one when none is available).
-    plan_mode: ControlMode,
-}
-
-/// The plan phase's part of the events.
-#[derive(Clone, Copy, Debug)]
-struct Planned {
-    feasible_path: Check,
-    trigger: Option<TriggerDecision>,
-    ttc_s: f64,
-    tte_s: f64,
-}
-
-/// The monitor phase's part of the events.
-#[derive(Clone, Copy, Debug)]
-struct Monitored {
-    manoeuvre_complete: bool,
-    active_path: Check,
-    replan: Check,
-    /// Regulating without a path to drive (its resampling failed).
-    no_path: bool,
-    ttc_s: f64,
-    /// Targets dropped moving them into the path frame (None: not moved).
-    dropped_targets: Option<usize>,
-}
-
-fn scenario_for(mode: ControlMode, prebraking: bool) -> Scenario {
-    match (mode, prebraking) {
-        (ControlMode::Steering, false) => Scenario::Steering,
-        (ControlMode::Braking, false) => Scenario::Differential,
-        (ControlMode::Combined, false) => Scenario::Combined,
-        (ControlMode::Steering, true) => Scenario::PrebrakeSteering,
-        (ControlMode::Braking, true) => Scenario::PrebrakeDifferential,
-        (ControlMode::Combined, true) => Scenario::PrebrakeCombined,
-    }
-}
-
-fn odometry_from_vehicle(ego: &EgoState) -> Pose2 {
-    Pose2 {
-        x_m: ego.x_m,
-        y_m: ego.y_m,
-        heading_rad: ego.heading_rad,
-    }
-}
-
 impl Aes {
     /// Builds the function after validating the whole configuration.
     ///
@@ -260,52 +208,6 @@ impl Aes {
             plan_error: None,
             braking_latch: BrakingLatch::default(),
         })
-    }
-
-    /// The configuration.
-    #[must_use]
-    pub fn config(&self) -> &AesConfig {
-        &self.config
-    }
-
-    /// The current state.
-    #[must_use]
-    pub fn state(&self) -> AesState {
-        self.sm_state.state
-    }
-
-    /// The path set planned in the last cycle that planned (road-aligned
-    /// frame of that cycle); empty after a cycle in which the threat gate
-    /// ([`crate::threat`]) skipped the planning.
-    #[must_use]
-    pub fn path_set(&self) -> &PathSet {
-        &self.path_set
-    }
-
-    /// The evaluations of [`Aes::path_set`], in the same order.
-    #[must_use]
-    pub fn evaluations(&self) -> &[PathEvaluation] {
-        &self.evaluations
-    }
-
-    /// The path being driven and the pose of its frame in the odometry frame.
-    #[must_use]
-    pub fn active_path(&self) -> Option<(&Path, Pose2)> {
-        self.manoeuvre
-            .as_ref()
-            .map(|m| (&m.path, m.odometry_from_path))
-    }
-
-    /// The fine samples of the active path (empty outside regulation).
-    #[must_use]
-    pub fn fine_path(&self) -> &FinePath {
-        &self.fine_path
-    }
-
-    /// Replans since the last reset.
-    #[must_use]
-    pub fn replans(&self) -> u32 {
-        self.replans
     }
 
     /// Back to the initial memory (Off; the next enabled cycle initialises).
