@@ -34,7 +34,11 @@
 //!   [`crate::control::stabilisation::YAW_MOMENT_GAIN_PER_S`], the gain of
 //!   the stabilisation phase). A stabilising moment is allocated to the
 //!   **front** wheel of the outer side (the rear axle is the saturated one;
-//!   braking it would take more of its lateral grip).
+//!   braking it would take more of its lateral grip). While the path itself
+//!   brakes (pre-braking, `evading_with_braking`), the step re-allocates the
+//!   guarded moment together with the deceleration
+//!   ([`crate::control::allocation::allocate_deceleration_and_yaw_moment`]),
+//!   which splits it by `tuning.brake_split_front` instead.
 //! - **Steering:** the command may not turn the wheels further in the
 //!   direction of r than they are (δ_c·sign r ≤ δ·sign r, δ measured):
 //!   beyond the envelope more steering into the turn gives no more lateral
